@@ -1,0 +1,148 @@
+"""`spamcv`: run scenes, benchmarks, comparisons and book figures from the command line."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkOSOpenGLRenderWindow")
+
+
+def _threads(n):
+    if n:
+        import numba
+
+        numba.set_num_threads(n)
+
+
+def cmd_run(args) -> int:
+    from comparisons.report import markdown_table
+    from spam.scene import load_scene, solver_module
+
+    scene = load_scene(args.scene, args.set or [])
+    _threads(args.threads)
+    out = Path(args.out or Path("runs") / Path(args.scene).stem)
+    module = solver_module(scene.solver)
+    result = module.run(scene, out_dir=out, progress=not args.quiet)
+    rows = module.table(result) if hasattr(module, "table") else [
+        {"quantity": k, "value": v} for k, v in result.final.items() if isinstance(v, (int, float))
+    ]
+    print(f"\n{scene.name} ({scene.solver}), {result.resolution}, wall {result.wall_seconds:.2f} s, "
+          f"{result.provenance['threads']} threads")
+    print(markdown_table(rows))
+    print(f"\nwrote {out / 'result.json'}")
+    return 0
+
+
+def cmd_scene(args) -> int:
+    from spam.scene import document, load_scene, solver_module
+
+    if args.keys:
+        for line in document(solver_module(args.keys).SCHEMA):
+            print(line)
+        return 0
+    scene = load_scene(args.scene, args.set or [])
+    import json
+
+    print(json.dumps(scene.values.raw(), indent=1))
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from spam.result.provenance import REPO
+
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    import throughput
+
+    return throughput.main(args)
+
+
+def cmd_reproduce(args) -> int:
+    from comparisons.figures import FIGURES, figure_function
+    from comparisons.report import markdown_table, write_json
+    from spam.result import provenance
+
+    if args.list or not args.figure:
+        for name, (_, doc) in sorted(FIGURES.items()):
+            print(f"{name:12s} {doc}")
+        return 0
+    _threads(args.threads)
+    out = Path(args.out or Path("runs") / f"reproduce-{args.figure}")
+    out.mkdir(parents=True, exist_ok=True)
+    entries = figure_function(args.figure)(out, quick=args.quick)
+    write_json(out / "summary.json", {"figure": args.figure, "provenance": provenance(), "quantities": entries})
+    print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
+    print(f"\nwrote {out / 'summary.json'}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="spamcv",
+        description="Cross-validation of smooth-particle (SPAM) and continuum solvers on the scenes of Hoover's book.",
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="run one scene file with its solver",
+                       description="Run SCENE.toml with the solver it names; write DIR/result.json and field files.")
+    r.add_argument("scene", help="scene file (TOML), for example data/scenes/book-5.9-periodic-shear-flow.toml")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scene key, validated like the file (repeatable), e.g. --set resolution.h=2.5")
+    r.add_argument("--out", metavar="DIR", help="output folder (default runs/<scene name>)")
+    r.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    s = sub.add_parser("scene", help="validate a scene and print it, or list a solver's keys",
+                       description="Validate SCENE.toml (with overrides) and print the typed values, "
+                                   "or with --keys SOLVER list every key that solver accepts.")
+    s.add_argument("scene", nargs="?", help="scene file to validate")
+    s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key (repeatable)")
+    s.add_argument("--keys", metavar="SOLVER", help="list the keys of solver spam, md, fd or fe")
+    s.set_defaults(func=cmd_scene)
+
+    b = sub.add_parser("bench", help="throughput benchmarks (particle-updates/s, pairs/s, C ratio)",
+                       description="Measure SPAM throughput on 2D lattices with h = 3 spacings, against a plain C "
+                                   "loop compiled here with -O3, on 1 and 2 threads.")
+    b.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000],
+                   help="particle numbers N (default 1e4 1e5 1e6)")
+    b.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts (default 1 2)")
+    b.add_argument("--steps", type=int, default=0, help="RK4 steps per timing (default: chosen from N)")
+    b.add_argument("--quick", action="store_true", help="N = 1e4 only, fewer repeats")
+    b.add_argument("--json", metavar="PATH", help="also write the rows as JSON")
+    b.set_defaults(func=cmd_bench)
+
+    f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
+                       description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "
+                                   "every quantity compared with the book as {name, book, ours, relative_difference}.")
+    f.add_argument("figure", nargs="?", help="figure name (see --list)")
+    f.add_argument("--out", metavar="DIR", help="output folder (default runs/reproduce-<figure>)")
+    f.add_argument("--quick", action="store_true", help="coarser, shorter runs (for a smoke test)")
+    f.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    f.add_argument("--list", action="store_true", help="list the figures")
+    f.set_defaults(func=cmd_reproduce)
+    return p
+
+
+def main(argv=None) -> int:
+    from spam.result import SimulationError
+    from spam.scene import SceneError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except SceneError as exc:
+        print(f"spamcv: invalid scene: {exc}", file=sys.stderr)
+        return 2
+    except SimulationError as exc:
+        print(f"spamcv: run stopped: {exc}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("spamcv: interrupted; finished work was written", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

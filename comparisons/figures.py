@@ -1,0 +1,21 @@
+"""Registry of the book's figures that `spamcv reproduce` can make.
+
+Each entry names a function `make(out_dir: Path, quick: bool) -> list[dict]` that writes PNGs and the CSV
+behind each into out_dir and returns the book comparisons as `report.book_entry` dicts.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+#: figure name -> ("module:function", one-line description); add a line per figure
+FIGURES: dict[str, tuple[str, str]] = {
+}
+
+
+def figure_function(name: str):
+    if name not in FIGURES:
+        known = ", ".join(sorted(FIGURES)) or "(none yet)"
+        raise KeyError(f"unknown figure {name!r}; known figures: {known}")
+    module, func = FIGURES[name][0].split(":")
+    return getattr(importlib.import_module(module), func)

@@ -1,0 +1,1 @@
+"""Smooth Particle Applied Mechanics (Hoover 2006): the particle solver."""

@@ -1,0 +1,72 @@
+"""The shared time loop: progress bar, diagnostics, snapshots, blow-up detection, Ctrl-C that keeps finished work."""
+
+from __future__ import annotations
+
+import time as _time
+from typing import Callable
+
+from spam.result.result import Result, SimulationError
+
+
+def run_steps(
+    result: Result,
+    n_steps: int,
+    advance: Callable[[], None],
+    observe: Callable[[], dict],
+    health: Callable[[], str | None],
+    state: Callable[[], dict],
+    save: Callable[[int, str | None, dict], None],
+    observe_every: int = 1,
+    snapshot_every: int = 0,
+    clock: Callable[[], float] | None = None,
+    progress: bool = True,
+    label: str = "",
+) -> Result:
+    """Advance `n_steps`, recording `observe()` every `observe_every` steps and calling
+    `save(step, tag, state())` every `snapshot_every` steps (0: first and last only).
+
+    `health()` returns None or a description of what went wrong (checked at every observation); then the
+    last healthy `state()` is saved with tag 'last_good', the result is written with status 'blown-up' and
+    SimulationError says where and when.
+    Ctrl-C writes everything finished so far (status 'interrupted') before re-raising.
+    """
+    from tqdm import tqdm
+
+    clock = clock or (lambda: float("nan"))
+    start = _time.perf_counter()
+    bar = tqdm(total=n_steps, desc=label or result.solver, disable=not progress, mininterval=1.0, leave=False)
+    result.record({"step": 0, **observe()})
+    good = (0, state())
+    save(0, None, good[1])
+    step = 0
+    try:
+        for step in range(1, n_steps + 1):
+            advance()
+            bar.update(1)
+            is_obs = step % observe_every == 0 or step == n_steps
+            if is_obs:
+                problem = health()
+                if problem:
+                    result.status = "blown-up"
+                    result.final = {"error": problem, "step": step, "time": clock()}
+                    result.wall_seconds = _time.perf_counter() - start
+                    save(good[0], "last_good", good[1])
+                    raise SimulationError(
+                        f"{result.solver}: {problem} at step {step}, t = {clock():.6g}; "
+                        f"last good state kept on disk (tag 'last_good')"
+                    )
+                result.record({"step": step, **observe()})
+                good = (step, state())
+            if snapshot_every and step % snapshot_every == 0 and step != n_steps:
+                save(step, None, state())
+        save(n_steps, None, state())
+        result.status = "finished"
+    except KeyboardInterrupt:
+        result.status = "interrupted"
+        result.final.setdefault("interrupted_at_step", step)
+        raise
+    finally:
+        bar.close()
+        result.wall_seconds = _time.perf_counter() - start
+        result.write()
+    return result

@@ -1,0 +1,103 @@
+"""A solver's result: provenance, time series, snapshots (VTU through meshio plus raw npz), final diagnostics."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from spam.result.provenance import provenance
+
+
+class SimulationError(RuntimeError):
+    """A run stopped because its state stopped being physical (NaN, negative density, tangled element)."""
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, (np.floating, float)):
+        x = float(x)
+        return x if np.isfinite(x) else repr(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (np.bool_,)):
+        return bool(x)
+    return x
+
+
+class Result:
+    """Everything a run produced. With `out_dir` set, each snapshot and the JSON are written as they arrive."""
+
+    def __init__(self, solver: str, scene=None, out_dir=None, resolution: dict | None = None):
+        self.solver = solver
+        self.scene = scene
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.provenance = provenance(scene, solver=solver)
+        self.resolution = dict(resolution or {})
+        self.series: dict[str, list] = {}
+        self.snapshots: list[dict] = []  # {"time", "step", "vtu", "npz"}
+        self.final: dict = {}
+        self.status = "running"
+        self.wall_seconds = 0.0
+        self.counters: dict = {}
+        if self.out_dir is not None:
+            (self.out_dir / "fields").mkdir(parents=True, exist_ok=True)
+
+    # -- time series --------------------------------------------------------------------------
+    def record(self, values: dict):
+        for k, v in values.items():
+            self.series.setdefault(k, []).append(float(v))
+
+    def array(self, name: str) -> np.ndarray:
+        return np.asarray(self.series[name])
+
+    # -- snapshots ----------------------------------------------------------------------------
+    def snapshot(self, step: int, time: float, mesh=None, arrays: dict | None = None, tag: str | None = None):
+        """Keep a field snapshot: `mesh` is a meshio.Mesh (written as VTU), `arrays` the raw state (npz)."""
+        entry = {"step": int(step), "time": float(time)}
+        tag = tag or f"{len(self.snapshots):05d}"
+        if self.out_dir is not None:
+            if mesh is not None:
+                import meshio
+
+                path = self.out_dir / "fields" / f"fields_{tag}.vtu"
+                meshio.write(path, mesh)
+                entry["vtu"] = str(path.relative_to(self.out_dir))
+            if arrays is not None:
+                path = self.out_dir / "fields" / f"state_{tag}.npz"
+                np.savez_compressed(path, time=time, step=step, **arrays)
+                entry["npz"] = str(path.relative_to(self.out_dir))
+        else:
+            entry["arrays"] = arrays
+        self.snapshots.append(entry)
+        self.write()
+        return entry
+
+    # -- output -------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        snaps = [{k: v for k, v in s.items() if k != "arrays"} for s in self.snapshots]
+        return _jsonable({
+            "solver": self.solver,
+            "status": self.status,
+            "provenance": self.provenance,
+            "resolution": self.resolution,
+            "wall_seconds": self.wall_seconds,
+            "counters": self.counters,
+            "final": self.final,
+            "series": self.series,
+            "snapshots": snaps,
+        })
+
+    def write(self):
+        if self.out_dir is None:
+            return
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        tmp = self.out_dir / "result.json.tmp"
+        tmp.write_text(json.dumps(self.to_dict(), indent=1))
+        tmp.replace(self.out_dir / "result.json")
