@@ -28,5 +28,5 @@ if [ ! -x .venv/bin/python ]; then
 fi
 echo "bootstrap: installing pinned dependencies"
 .venv/bin/pip install -q --disable-pip-version-check -r requirements.lock
-.venv/bin/pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e .
+.venv/bin/pip install -q --disable-pip-version-check --no-deps -e .
 echo "$want" > "$stamp"
