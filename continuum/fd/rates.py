@@ -1,0 +1,154 @@
+"""Right-hand side of the Eulerian Navier-Stokes-Fourier equations on the staggered mesh (book 2.12, SPEC B.6.5).
+
+    d rho/dt = - div(rho v)                                   at zone centres
+    d v/dt   = - v.grad v + div(sigma)/rho + g                at nodes
+    d e/dt   = - v.grad e + [grad v : sigma - div Q]/rho       at nodes      (ideal gas, e = T, c_v = 1)
+
+sigma = -rho e I + eta [grad v + grad v^T - (div v) I] (2D, lambda = -eta), Q = -kappa grad T. Three steps per
+evaluation: (1) continuity from face-midpoint rho and v_perp (two-point averages); (2) zone-centred gradients as first
+differences of face-midpoint (two-node) averages, giving zone stress and heat flux; (3) node divergences from the four
+surrounding zones, node density the four-zone average. Top and bottom nodes are held (no slip, fixed T); rigid side
+nodes are held at v = 0 and either held at their temperature (conducting) or insulated (mirror zones: Q_x odd, Q_y even).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+#: rows of the zone work array
+SXX, SXY, SYY, QX, QY, WORK, VXX, VXY, VYX, VYY, TX, TY = range(12)
+ZONE_FIELDS = 12
+
+
+@numba.njit(cache=True, parallel=True)
+def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, conducting, kappa_per_rho, kappa,
+              gx, gy, zone, drho):
+    """Steps 1 and 2: zone continuity rate, zone gradients, stress, heat flux and work grad v : sigma.
+
+    Returns the energy-budget rates: heat entering through the bottom zone row, heat leaving through the top zone
+    row (sum of zone Q_y dx) and the power of gravity, sum over zones of rho g . v dx dy (v the four-node average).
+    """
+    ny, nx = rho.shape
+    heat_in = 0.0
+    heat_out = 0.0
+    gravity_power = 0.0
+    for j in numba.prange(ny):
+        for i in range(nx):
+            ip = (i + 1) % nx if periodic else i + 1
+            im = (i - 1) % nx if periodic else max(i - 1, 0)
+            iz_e = (i + 1) % nx if periodic else min(i + 1, nx - 1)
+            # corners: SW (j, i), SE (j, ip), NW (j+1, i), NE (j+1, ip)
+            vx_sw, vx_se, vx_nw, vx_ne = vx[j, i], vx[j, ip], vx[j + 1, i], vx[j + 1, ip]
+            vy_sw, vy_se, vy_nw, vy_ne = vy[j, i], vy[j, ip], vy[j + 1, i], vy[j + 1, ip]
+            e_sw, e_se, e_nw, e_ne = e[j, i], e[j, ip], e[j + 1, i], e[j + 1, ip]
+            r = rho[j, i]
+            # step 1: face fluxes rho v_perp (wall faces carry v = 0, hence no flux)
+            f_east = 0.5 * (r + rho[j, iz_e]) * 0.5 * (vx_se + vx_ne)
+            f_west = 0.5 * (rho[j, im] + r) * 0.5 * (vx_sw + vx_nw)
+            f_north = 0.5 * (r + rho[min(j + 1, ny - 1), i]) * 0.5 * (vy_nw + vy_ne)
+            f_south = 0.5 * (rho[max(j - 1, 0), i] + r) * 0.5 * (vy_sw + vy_se)
+            drho[j, i] = -(f_east - f_west) / dx - (f_north - f_south) / dy
+            # step 2: gradients from face-midpoint averages
+            vxx = ((vx_ne + vx_se) - (vx_nw + vx_sw)) / (2.0 * dx)
+            vxy = ((vx_ne + vx_nw) - (vx_se + vx_sw)) / (2.0 * dy)
+            vyx = ((vy_ne + vy_se) - (vy_nw + vy_sw)) / (2.0 * dx)
+            vyy = ((vy_ne + vy_nw) - (vy_se + vy_sw)) / (2.0 * dy)
+            tx = ((e_ne + e_se) - (e_nw + e_sw)) / (2.0 * dx)
+            ty = ((e_ne + e_nw) - (e_se + e_sw)) / (2.0 * dy)
+            pressure = r * 0.25 * (e_sw + e_se + e_nw + e_ne)
+            sxx = -pressure
+            syy = -pressure
+            sxy = 0.0
+            if viscous:
+                h = eta * r if eta_per_rho else eta
+                sxx += h * (vxx - vyy)
+                syy += h * (vyy - vxx)
+                sxy = h * (vxy + vyx)
+            qx = 0.0
+            qy = 0.0
+            if conducting:
+                k = kappa * r if kappa_per_rho else kappa
+                qx = -k * tx
+                qy = -k * ty
+            zone[SXX, j, i] = sxx
+            zone[SXY, j, i] = sxy
+            zone[SYY, j, i] = syy
+            zone[QX, j, i] = qx
+            zone[QY, j, i] = qy
+            zone[WORK, j, i] = vxx * sxx + (vxy + vyx) * sxy + vyy * syy
+            zone[VXX, j, i] = vxx
+            zone[VXY, j, i] = vxy
+            zone[VYX, j, i] = vyx
+            zone[VYY, j, i] = vyy
+            zone[TX, j, i] = tx
+            zone[TY, j, i] = ty
+            gravity_power += r * (gx * (vx_sw + vx_se + vx_nw + vx_ne) + gy * (vy_sw + vy_se + vy_nw + vy_ne)) \
+                * 0.25 * dx * dy
+            if j == 0:
+                heat_in += qy * dx
+            if j == ny - 1:
+                heat_out += qy * dx
+    return heat_in, heat_out, gravity_power
+
+
+@numba.njit(cache=True, inline="always")
+def _ddx(zone, f, j, ie, iw, dx):
+    """x-difference at node (j, .) of zone field f between its east and west zone pairs."""
+    return ((zone[f, j, ie] + zone[f, j - 1, ie]) - (zone[f, j, iw] + zone[f, j - 1, iw])) / (2.0 * dx)
+
+
+@numba.njit(cache=True, inline="always")
+def _ddy(zone, f, j, ie, iw, dy):
+    """y-difference at node (j, .) of zone field f between its north and south zone pairs."""
+    return ((zone[f, j, ie] + zone[f, j, iw]) - (zone[f, j - 1, ie] + zone[f, j - 1, iw])) / (2.0 * dy)
+
+
+@numba.njit(cache=True, inline="always")
+def _avg(zone, f, j, ie, iw):
+    """Four-zone average of zone field f at node (j, .)."""
+    return 0.25 * (zone[f, j, ie] + zone[f, j, iw] + zone[f, j - 1, ie] + zone[f, j - 1, iw])
+
+
+@numba.njit(cache=True, parallel=True)
+def node_pass(rho, vx, vy, zone, dx, dy, periodic, side_conducting, gx, gy, dvx, dvy, de):
+    """Step 3: node divergences of stress and heat flux, advection and work from the four surrounding zones."""
+    ny, nx = rho.shape
+    ncol = vx.shape[1]
+    for i in range(ncol):
+        dvx[0, i] = 0.0
+        dvy[0, i] = 0.0
+        de[0, i] = 0.0
+        dvx[ny, i] = 0.0
+        dvy[ny, i] = 0.0
+        de[ny, i] = 0.0
+    for j in numba.prange(1, ny):
+        for i in range(ncol):
+            if not periodic and (i == 0 or i == nx):
+                dvx[j, i] = 0.0
+                dvy[j, i] = 0.0
+                if side_conducting:
+                    de[j, i] = 0.0
+                    continue
+                # insulated rigid wall: the mirror zone has Q_x reversed, Q_y and rho equal; v = 0 here
+                iz = 0 if i == 0 else nx - 1
+                inward = 1.0 if i == 0 else -1.0
+                rho_n = 0.5 * (rho[j, iz] + rho[j - 1, iz])
+                div_q = inward * (zone[QX, j, iz] + zone[QX, j - 1, iz]) / dx \
+                    + (zone[QY, j, iz] - zone[QY, j - 1, iz]) / dy
+                work = 0.5 * (zone[WORK, j, iz] + zone[WORK, j - 1, iz])
+                de[j, i] = (work - div_q) / rho_n
+                continue
+            ie = i % nx
+            iw = (i - 1) % nx
+            # zones around node (j, i): NE (j, ie), NW (j, iw), SE (j-1, ie), SW (j-1, iw)
+            rho_n = 0.25 * (rho[j, ie] + rho[j, iw] + rho[j - 1, ie] + rho[j - 1, iw])
+
+            u = vx[j, i]
+            w = vy[j, i]
+            div_sx = _ddx(zone, SXX, j, ie, iw, dx) + _ddy(zone, SXY, j, ie, iw, dy)
+            div_sy = _ddx(zone, SXY, j, ie, iw, dx) + _ddy(zone, SYY, j, ie, iw, dy)
+            dvx[j, i] = -(u * _avg(zone, VXX, j, ie, iw) + w * _avg(zone, VXY, j, ie, iw)) + div_sx / rho_n + gx
+            dvy[j, i] = -(u * _avg(zone, VYX, j, ie, iw) + w * _avg(zone, VYY, j, ie, iw)) + div_sy / rho_n + gy
+            div_q = _ddx(zone, QX, j, ie, iw, dx) + _ddy(zone, QY, j, ie, iw, dy)
+            de[j, i] = -(u * _avg(zone, TX, j, ie, iw) + w * _avg(zone, TY, j, ie, iw)) + (_avg(zone, WORK, j, ie, iw) - div_q) / rho_n
