@@ -1,0 +1,221 @@
+"""Explicit central-difference Lagrangian dynamics of one plane-strain body (lumped mass, geometry updated each step).
+
+    a^n = (f_int^n + f_ext^n + f_contact^n) / M
+    v^{n+1/2} = v^{n-1/2} + dt a^n         (half a step at n = 0; prescribed velocities overwrite their components)
+    x^{n+1}   = x^n + dt v^{n+1/2}
+    f_int^{n+1} from element stresses updated with v^{n+1/2} (continuum.fe.forces)
+
+Energy bookkeeping (issue 4): kinetic + stored elastic + plastic + artificial-viscous + hourglass dissipation
++ eroded + contact penalty - external work stays at its initial value; `energy_error` is the departure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from continuum.fe import forces
+from continuum.fe.contact import RigidDisc
+from continuum.fe.eos import EOS
+from continuum.fe.loads import BodyForceWindows, EndVelocity
+from continuum.fe.mesh import Discretisation, lumped_mass, node_element_index
+from spam.solids.plasticity import RULES, VON_MISES_PLANE_STRAIN
+
+
+@dataclass(frozen=True)
+class Material:
+    """Elastic-plastic solid: Lame constants, mean-stress EOS, yield rule, failure thresholds (book 2.7-2.9, 9.10)."""
+
+    density: float = 1.0
+    lam: float = 1.0
+    eta: float = 1.0
+    eos: str = "linear"
+    bulk_modulus: float = 0.0  # 0: from the Lame constants (lambda + eta in 2D, lambda + 2 eta/3 for von Mises)
+    m: float = 4.0
+    n: float = 8.0
+    yield_strength: float = np.inf  # inf: elastic
+    rule: str = "longitudinal_2d"
+    jaumann: bool = True
+    av_linear: float = 0.0
+    av_quadratic: float = 0.0
+    hourglass: float = 0.0
+    fail_tension: float = np.inf
+    fail_plastic_strain: float = np.inf
+
+    @property
+    def dim(self) -> int:
+        return 3 if RULES[self.rule] == VON_MISES_PLANE_STRAIN else 2
+
+    @property
+    def bulk(self) -> float:
+        if self.bulk_modulus > 0:
+            return self.bulk_modulus
+        return self.lam + self.eta if self.dim == 2 else self.lam + 2.0 * self.eta / 3.0
+
+    @property
+    def longitudinal_modulus(self) -> float:
+        """P-wave modulus at rest: B + 2 (d - 1) eta / d (= lambda + 2 eta with the Lame bulk modulus)."""
+        return self.bulk + 2.0 * (self.dim - 1) / self.dim * self.eta
+
+    def parameters(self) -> np.ndarray:
+        par = np.zeros(forces.N_PAR)
+        par[forces.RHO0] = self.density
+        par[forces.ETA] = self.eta
+        par[forces.BULK] = self.bulk
+        par[forces.EOS_KIND] = EOS[self.eos]
+        par[forces.EOS_M] = self.m
+        par[forces.EOS_N] = self.n
+        par[forces.YIELD] = self.yield_strength if np.isfinite(self.yield_strength) else 1.0
+        par[forces.RULE] = RULES[self.rule]
+        par[forces.PLASTIC] = float(np.isfinite(self.yield_strength))
+        par[forces.JAUMANN] = float(self.jaumann)
+        par[forces.AV_LINEAR] = self.av_linear
+        par[forces.AV_QUADRATIC] = self.av_quadratic
+        par[forces.HOURGLASS] = self.hourglass
+        par[forces.FAIL_TENSION] = self.fail_tension
+        par[forces.FAIL_STRAIN] = self.fail_plastic_strain
+        return par
+
+
+def characteristic_lengths(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Per element: area / longest diagonal (quads) or area / longest edge (triangles); the CFL length."""
+    p = x[t.T]  # (ne, nen, 2)
+    cross = p[:, :, 0] * np.roll(p[:, :, 1], -1, axis=1) - np.roll(p[:, :, 0], -1, axis=1) * p[:, :, 1]
+    area = 0.5 * cross.sum(axis=1)
+    if t.shape[0] == 4:
+        span = np.maximum(np.linalg.norm(p[:, 2] - p[:, 0], axis=1), np.linalg.norm(p[:, 3] - p[:, 1], axis=1))
+    else:
+        span = np.linalg.norm(p - np.roll(p, -1, axis=1), axis=2).max(axis=1)
+    return area / span
+
+
+class Body:
+    """State and time step of one deformable body, optionally loaded and hit by a rigid disc."""
+
+    def __init__(self, disc: Discretisation, material: Material, courant: float = 0.5, dt: float = 0.0,
+                 end_velocity: EndVelocity | None = None, windows: BodyForceWindows | None = None,
+                 projectile: RigidDisc | None = None, velocity: np.ndarray | None = None):
+        self.disc, self.material = disc, material
+        self.t_conn = np.ascontiguousarray(disc.mesh.t.T, dtype=np.int64)  # (ne, nen)
+        self.x0 = np.ascontiguousarray(disc.mesh.p.T, dtype=float)
+        self.x = self.x0.copy()
+        nn, ne, nq = len(self.x), len(self.t_conn), len(disc.weights)
+        self.v = np.zeros((nn, 2)) if velocity is None else np.array(velocity, dtype=float)
+        self.mass = lumped_mass(disc, material.density)
+        area_q = self._point_areas()
+        self.area0_e = area_q.sum(axis=1)
+        self.mass_e = material.density * self.area0_e
+        self.node_start, self.node_entries = node_element_index(disc.mesh.t, nn)
+        self.par = material.parameters()
+        self.s = np.zeros((ne, nq, 4))
+        self.eps_p = np.zeros((ne, nq))
+        self.elastic_work = np.zeros(ne)
+        self.alive = np.ones(ne, dtype=np.uint8)
+        self.fe = np.zeros((ne, self.t_conn.shape[1], 2))
+        self.diag = np.zeros((ne, forces.N_DIAG))
+        self.f_int = np.zeros((nn, 2))
+        self.end_velocity, self.windows, self.projectile = end_velocity, windows, projectile
+        self.courant = courant
+        self.dt = dt if dt > 0 else courant * self.stable_dt()
+        self.time, self.steps = 0.0, 0
+        self.totals = dict.fromkeys(("plastic", "viscous", "hourglass", "eroded", "external_work"), 0.0)
+        self.eroded_mass = 0.0
+        self.penalty = 0.0
+        self._update(0.0)  # stresses are zero: initial forces and diagnostics
+        self.energy0 = self.energy_sum()
+
+    def _point_areas(self) -> np.ndarray:
+        p = self.x0[self.t_conn]  # (ne, nen, 2)
+        jac = np.einsum("eia,qib->eqab", p, self.disc.dndxi)
+        det = jac[..., 0, 0] * jac[..., 1, 1] - jac[..., 0, 1] * jac[..., 1, 0]
+        return det * self.disc.weights[None, :]
+
+    # -- time step --------------------------------------------------------------------------------------------
+    def stable_dt(self) -> float:
+        """Courant limit min_e l_e / c_e at the current configuration (P-wave speed; contact spring included)."""
+        length = characteristic_lengths(self.x, self.t_conn.T)[self.alive.astype(bool)]
+        c = np.sqrt(self.material.longitudinal_modulus / self.material.density)
+        dt = float(length.min() / c) if length.size else np.inf
+        if self.projectile is not None:
+            dt = min(dt, 2.0 / np.sqrt(self.projectile.stiffness / self.mass.min()))
+        return dt
+
+    def _update(self, dt: float):
+        forces.element_forces(self.x, self.v, dt, self.t_conn, self.disc.dndxi, self.disc.weights, self.mass_e,
+                              self.area0_e, self.s, self.eps_p, self.elastic_work, self.alive, self.par, self.fe, self.diag)
+        forces.gather_forces(self.fe, self.node_start, self.node_entries, self.f_int)
+        d = self.diag
+        self.totals["plastic"] += d[:, forces.D_PLASTIC].sum()
+        self.totals["viscous"] += d[:, forces.D_VISCOUS].sum()
+        self.totals["hourglass"] += d[:, forces.D_HOURGLASS].sum()
+        newly = d[:, forces.D_ERODED] > 0
+        if newly.any():
+            self.totals["eroded"] += d[newly, forces.D_ERODED].sum()
+            self.eroded_mass += self.mass_e[newly].sum()
+
+    def advance(self):
+        """One central-difference step."""
+        dt = self.dt
+        h = 0.5 * dt if self.steps == 0 else dt  # v^{-1/2} -> v^{1/2} is half a step
+        force = self.f_int.copy()
+        external = np.zeros_like(force)
+        if self.windows is not None:
+            external[:, 0] = self.mass * self.windows.acceleration(self.x0[:, 0], self.time)
+        if self.projectile is not None:
+            contact, _ = self.projectile.contact_forces(self.x)
+            force += contact
+            ball = self.projectile
+            v_ball = ball.velocity + h * ball.force / ball.mass
+            ball.centre = ball.centre + dt * v_ball
+            ball.velocity = v_ball
+        force += external
+        v_old = self.v
+        v_new = v_old + h * force / self.mass[:, None]
+        if self.end_velocity is not None:
+            bc = self.end_velocity
+            speed = bc.vx(self.time + 0.5 * dt)
+            v_free = v_new.copy()
+            v_new[bc.left, 0] = -speed
+            v_new[bc.right, 0] = speed
+            external += self.mass[:, None] * (v_new - v_free) / h  # reaction forces
+        self.totals["external_work"] += h * float(np.sum(external * 0.5 * (v_old + v_new)))
+        self.v = v_new
+        self.x = self.x + dt * v_new
+        self.time += dt
+        self.steps += 1
+        self._update(dt)
+        if self.projectile is not None:
+            _, self.penalty = self.projectile.contact_forces(self.x)
+
+    # -- diagnostics --------------------------------------------------------------------------------------------
+    def kinetic_energy(self) -> float:
+        return 0.5 * float(np.sum(self.mass[:, None] * self.v ** 2))
+
+    def stored_energy(self) -> float:
+        return float(self.diag[self.alive.astype(bool), forces.D_STORED].sum())
+
+    def energy_sum(self) -> float:
+        """Everything that should stay constant: all energies minus the work done on the body from outside."""
+        ball = self.projectile.kinetic_energy() if self.projectile is not None else 0.0
+        t = self.totals
+        return (self.kinetic_energy() + ball + self.stored_energy() + self.penalty + t["plastic"] + t["viscous"]
+                + t["hourglass"] + t["eroded"] - t["external_work"])
+
+    def energies(self) -> dict:
+        ball = self.projectile.kinetic_energy() if self.projectile is not None else 0.0
+        e = {"kinetic": self.kinetic_energy(), "ball_kinetic": ball, "stored": self.stored_energy(),
+             "contact": self.penalty, **self.totals}
+        e["energy_error"] = self.energy_sum() - self.energy0
+        return e
+
+    def health(self) -> str | None:
+        if not np.all(np.isfinite(self.x)):
+            return "non-finite node positions"
+        bad = (self.diag[:, forces.D_INVERTED] > 0) & self.alive.astype(bool)
+        if bad.any():
+            e = int(np.flatnonzero(bad)[0])
+            return f"element {e} inverted (det J <= 0) at centroid {self.x[self.t_conn[e]].mean(axis=0).round(3).tolist()}"
+        if self.dt > self.stable_dt():
+            return f"Courant limit broken: dt = {self.dt:.4g} > stable {self.stable_dt():.4g} (mesh compressed)"
+        return None
