@@ -1,8 +1,8 @@
 """The Rayleigh-Benard model of book 2.12: state layout, right-hand side, stable time step and diagnostics.
 
-State vector y = [rho (zones), v_x, v_y, e (nodes), H_in, H_out, W_g]: the last three integrate the heat that entered
-through the bottom, the heat that left through the top and the work done by gravity, so RK4 integrates the energy
-budget with the same accuracy as the fields.
+State vector y = [rho (zones), v_x, v_y, e (nodes), H_in, H_out, H_sides, W_g]: the last four integrate the heat that
+entered through the bottom, the heat that left through the top, the heat that entered through conducting side walls
+and the work done by gravity, so RK4 integrates the energy budget with the same accuracy as the fields.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ GAMMA = C_P / C_V
 #: RK4 stability limits on the negative real axis and on the imaginary axis (SPEC A.13.4)
 RK4_REAL_LIMIT = 2.7853
 RK4_IMAGINARY_LIMIT = 2.0 * np.sqrt(2.0)
-BUDGET = 3
+BUDGET = 4
 
 
 @dataclass
@@ -67,15 +67,15 @@ class Model:
         rho, vx, vy, e, _ = self.split(y)
         drho, dvx, dvy, de, dbudget = self.split(self._out)
         g = self.grid
-        heat_in, heat_out, power = kernels.zone_pass(
+        heat_in, heat_out, heat_sides, power = kernels.zone_pass(
             rho, vx, vy, e, g.dx, g.dy, g.periodic,
             self.viscous, self.nu is not None, self.nu if self.nu is not None else (self.eta or 0.0),
             self.conducting, self.diffusivity is not None,
             C_V * self.diffusivity if self.diffusivity is not None else (self.kappa or 0.0),
-            self.gravity[0], self.gravity[1], self.zone, drho)
+            self.side_conducting, self.gravity[0], self.gravity[1], self.zone, drho)
         kernels.node_pass(rho, vx, vy, self.zone, g.dx, g.dy, g.periodic, self.side_conducting,
                           self.gravity[0], self.gravity[1], dvx, dvy, de)
-        dbudget[0], dbudget[1], dbudget[2] = heat_in, heat_out, power
+        dbudget[0], dbudget[1], dbudget[2], dbudget[3] = heat_in, heat_out, heat_sides, power
         return self._out
 
     @property
@@ -127,7 +127,7 @@ class Model:
         kinetic = 0.5 * float(np.sum(rho * v2)) * area
         internal = C_V * float(np.sum(rho * g.zone_average(e))) * area
         out = self.rates(y)
-        heat_in, heat_out, _ = self.split(out)[4]
+        heat_in, heat_out = self.split(out)[4][:2]
         return {
             "kinetic_energy": kinetic,
             "internal_energy": internal,
@@ -137,5 +137,6 @@ class Model:
             "nusselt_top": heat_out / (g.width * conduction_flux),
             "heat_in": float(budget[0]),
             "heat_out": float(budget[1]),
-            "gravity_work": float(budget[2]),
+            "heat_sides": float(budget[2]),
+            "gravity_work": float(budget[3]),
         }

@@ -23,15 +23,17 @@ ZONE_FIELDS = 12
 
 @numba.njit(cache=True, parallel=True)
 def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, conducting, kappa_per_rho, kappa,
-              gx, gy, zone, drho):
+              side_conducting, gx, gy, zone, drho):
     """Steps 1 and 2: zone continuity rate, zone gradients, stress, heat flux and work grad v : sigma.
 
     Returns the energy-budget rates: heat entering through the bottom zone row, heat leaving through the top zone
-    row (sum of zone Q_y dx) and the power of gravity, sum over zones of rho g . v dx dy (v the four-node average).
+    row (sum of zone Q_y dx), heat entering through conducting side walls (sum of zone Q_x dy, first column in,
+    last column out) and the power of gravity, sum over zones of rho g . v dx dy (v the four-node average).
     """
     ny, nx = rho.shape
     heat_in = 0.0
     heat_out = 0.0
+    heat_sides = 0.0
     gravity_power = 0.0
     for j in numba.prange(ny):
         for i in range(nx):
@@ -89,7 +91,12 @@ def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, condu
                 heat_in += qy * dx
             if j == ny - 1:
                 heat_out += qy * dx
-    return heat_in, heat_out, gravity_power
+            if side_conducting and not periodic:
+                if i == 0:
+                    heat_sides += qx * dy
+                if i == nx - 1:
+                    heat_sides += -qx * dy
+    return heat_in, heat_out, heat_sides, gravity_power
 
 
 @numba.njit(cache=True, inline="always")

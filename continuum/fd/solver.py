@@ -10,7 +10,7 @@ import numpy as np
 
 from continuum.fd import initial
 from continuum.fd.grid import Grid
-from continuum.fd.model import C_P, C_V, Model
+from continuum.fd.model import BUDGET, C_P, C_V, Model
 from continuum.fd.rk4 import rk4_step
 from continuum.fd.steady import SteadyStateDetector
 from spam.result import Result, run_steps
@@ -157,7 +157,7 @@ def numbers(scene, model: Model) -> dict:
 def superadiabatic_nusselt(nu_raw: float, nums: dict) -> float:
     """Nu_sup = (Nu_raw Delta T - Delta T_ad) / (Delta T - Delta T_ad) (SPEC B.6.12)."""
     dT, dT_ad = nums["delta_T"], nums["delta_T_adiabatic"]
-    return (nu_raw * dT - dT_ad) / (dT - dT_ad)
+    return (nu_raw * dT - dT_ad) / (dT - dT_ad) if dT != dT_ad else float("nan")
 
 
 def run(scene, out_dir=None, progress=True, state=None) -> Result:
@@ -165,7 +165,7 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     model, y0, nums = build(scene)
     if state is not None:
         y0 = np.array(state, dtype=float)
-        y0[-3:] = 0.0
+        y0[model.size - BUDGET:] = 0.0
     limits = model.stable_dt(y0)
     tm = scene.time
     dt = tm.safety * min(limits.values()) if tm.dt == "auto" else float(tm.dt)
@@ -189,11 +189,12 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
 
     def observe():
         d = model.diagnostics(clock["y"], nums["conduction_flux"])
-        budget = _energy(model, clock["y"]) - energy0 - (d["heat_in"] - d["heat_out"] + d["gravity_work"])
+        budget = _energy(model, clock["y"]) - energy0 - (d["heat_in"] - d["heat_out"] + d["heat_sides"] + d["gravity_work"])
         row = {"time": clock["t"], "kinetic_energy": d["kinetic_energy"], "nusselt_bottom": d["nusselt_bottom"],
                "nusselt_top": d["nusselt_top"], "max_speed": d["max_speed"], "mass": d["mass"],
                "energy_change": _energy(model, clock["y"]) - energy0, "heat_in": d["heat_in"],
-               "heat_out": d["heat_out"], "gravity_work": d["gravity_work"], "energy_budget_residual": budget}
+               "heat_out": d["heat_out"], "heat_sides": d["heat_sides"], "gravity_work": d["gravity_work"],
+               "energy_budget_residual": budget}
         detector.update(clock["t"], row)
         return row
 

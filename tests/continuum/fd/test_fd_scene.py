@@ -1,0 +1,25 @@
+"""Bad scene values are refused before any computation, naming key, value and what is allowed."""
+
+from pathlib import Path
+
+import pytest
+
+from spam.scene import SceneError, load_scene
+
+SCENE = Path(__file__).resolve().parents[3] / "data" / "scenes" / "book-2.12-rayleigh-benard-periodic.toml"
+
+
+@pytest.mark.parametrize("override, words", [
+    ("effects.viscosity={nu = 0.4, eta = 0.4}", ["effects.viscosity", "exactly one of 'nu', 'eta'"]),
+    ("effects.heat_conduction={}", ["effects.heat_conduction", "exactly one of 'D_T', 'kappa'"]),
+    ("resolution.nx=50", ["resolution.nx", "square zones"]),
+    ("time.dt='fast'", ["time.dt", "'auto' or a number"]),
+    ("boundaries.sides.type='open'", ["boundaries.sides.type", "'periodic'"]),
+    ("boundaries.top.temperature=-1.0", ["boundaries.top.temperature", "> 0"]),
+    ("initial.velocity='six_roll'", ["initial.velocity", "'two_roll'"]),
+])
+def test_bad_values_name_key_and_allowed(override, words):
+    with pytest.raises(SceneError) as err:
+        load_scene(SCENE, [override])
+    for w in words:
+        assert w in str(err.value)
