@@ -52,21 +52,15 @@ def _jacobian(xe, dndxi_q, nen):
     return grad, det
 
 
-@numba.njit(cache=True)
-def deviatoric_energy_density(s, eta, dim):
-    """Elastic shear energy per unit area s:s / (4 eta) (book 2.8: Y^2 / (8 eta) at yield in uniaxial tension)."""
-    ss = s[0] * s[0] + s[1] * s[1] + 2.0 * s[3] * s[3]
-    if dim == 3:
-        ss += s[2] * s[2]
-    return ss / (4.0 * eta)
-
-
 @numba.njit(cache=True, parallel=True)
-def element_forces(x, v, dt, conn, dndxi, wq, mass_e, area0_e, s, eps_p, elastic_work, alive, par, fe, diag):
+def element_forces(x, v, dt, conn, dndxi, wq, mass_e, area0_e, s, eps_p, elastic_work, q_visc, alive, par, fe,
+                   diag):
     """Advance every live element's stress from the half-step velocities v and write its nodal forces fe.
 
     elastic_work[e] accumulates the deviatoric stress work  int s:D dV dt  minus the plastic dissipation, so that
     it plus the EOS energy is the element's stored energy, consistent with its forces (as Dyna's internal energy).
+    Work rates use the mid-step rule (old + new stress)/2 : D, which the central-difference force work matches.
+    q_visc[e] keeps the artificial-viscous pressure of the previous step for that rule.
     """
     ne, nen = conn.shape
     nq = wq.shape[0]
@@ -133,7 +127,8 @@ def element_forces(x, v, dt, conn, dndxi, wq, mass_e, area0_e, s, eps_p, elastic
         qv = 0.0
         if divv_mean < 0.0:
             qv = rho * length * (par[AV_QUADRATIC] ** 2 * length * divv_mean ** 2 - par[AV_LINEAR] * c * divv_mean)
-            diag[e, D_VISCOUS] = -qv * divv_mean * area_mid * dt
+        diag[e, D_VISCOUS] = -0.5 * (qv + q_visc[e]) * divv_mean * area_mid * dt
+        q_visc[e] = qv
         # deviatoric stress update at each point
         plastic_work = 0.0
         for q in range(nq):
@@ -148,10 +143,14 @@ def element_forces(x, v, dt, conn, dndxi, wq, mass_e, area0_e, s, eps_p, elastic
             if dim == 3:
                 sq[2] += 2.0 * eta * dt * (-tr)
             if par[PLASTIC] > 0.0:
-                before = deviatoric_energy_density(sq, eta, dim)
-                sq[0], sq[1], sq[3], sq[2], f = radial_return(sq[0], sq[1], sq[3], sq[2], par[YIELD], int(par[RULE]))
+                t0, t1, t2, t3 = sq[0], sq[1], sq[2], sq[3]
+                sq[0], sq[1], sq[3], sq[2], f = radial_return(t0, t1, t3, t2, par[YIELD], int(par[RULE]))
                 if f > 1.0:
-                    w = (before - deviatoric_energy_density(sq, eta, dim)) * dvol[q]
+                    # dissipation s : d eps_p with the plastic strain increment (s_trial - s) / (2 eta)
+                    ds = sq[0] * (t0 - sq[0]) + sq[1] * (t1 - sq[1]) + 2.0 * sq[3] * (t3 - sq[3])
+                    if dim == 3:
+                        ds += sq[2] * (t2 - sq[2])
+                    w = ds / (2.0 * eta) * dvol[q]
                     plastic_work += w
                     eps_p[e, q] += w / (dvol[q] * par[YIELD])
             power_new = sq[0] * dxx[q] + sq[1] * dyy[q] + 2.0 * sq[3] * dxy[q]

@@ -111,6 +111,7 @@ class Body:
         self.s = np.zeros((ne, nq, 4))
         self.eps_p = np.zeros((ne, nq))
         self.elastic_work = np.zeros(ne)
+        self.q_visc = np.zeros(ne)
         self.alive = np.ones(ne, dtype=np.uint8)
         self.fe = np.zeros((ne, self.t_conn.shape[1], 2))
         self.diag = np.zeros((ne, forces.N_DIAG))
@@ -121,6 +122,7 @@ class Body:
         self.time, self.steps = 0.0, 0
         self.totals = dict.fromkeys(("plastic", "viscous", "hourglass", "eroded", "external_work"), 0.0)
         self.eroded_mass = 0.0
+        self.end_force = 0.0  # mean of the axial reaction forces pulling the two ends
         self.penalty = 0.0
         self._update(0.0)  # stresses are zero: initial forces and diagnostics
         self.energy0 = self.energy_sum()
@@ -143,7 +145,7 @@ class Body:
 
     def _update(self, dt: float):
         forces.element_forces(self.x, self.v, dt, self.t_conn, self.disc.dndxi, self.disc.weights, self.mass_e,
-                              self.area0_e, self.s, self.eps_p, self.elastic_work, self.alive, self.par, self.fe, self.diag)
+                              self.area0_e, self.s, self.eps_p, self.elastic_work, self.q_visc, self.alive, self.par, self.fe, self.diag)
         forces.gather_forces(self.fe, self.node_start, self.node_entries, self.f_int)
         d = self.diag
         self.totals["plastic"] += d[:, forces.D_PLASTIC].sum()
@@ -178,7 +180,9 @@ class Body:
             v_free = v_new.copy()
             v_new[bc.left, 0] = -speed
             v_new[bc.right, 0] = speed
-            external += self.mass[:, None] * (v_new - v_free) / h  # reaction forces
+            reaction = self.mass[:, None] * (v_new - v_free) / h
+            self.end_force = float(reaction[bc.right, 0].sum() - reaction[bc.left, 0].sum()) / 2.0
+            external += reaction
         self.totals["external_work"] += h * float(np.sum(external * 0.5 * (v_old + v_new)))
         self.v = v_new
         self.x = self.x + dt * v_new
