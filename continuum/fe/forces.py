@@ -35,8 +35,8 @@ N_DIAG = 11
 
 
 @numba.njit(cache=True)
-def _jacobian(xe, dndxi_q, nen):
-    """(dN/dx (nen, 2), det J) of one quadrature point for element coordinates xe (nen, 2)."""
+def _jacobian(xe, dndxi_q, nen, grad):
+    """det J of one quadrature point for element coordinates xe (nen, 2); writes dN/dx (nen, 2) into grad."""
     j00 = j01 = j10 = j11 = 0.0
     for i in range(nen):
         j00 += xe[i, 0] * dndxi_q[i, 0]
@@ -44,23 +44,23 @@ def _jacobian(xe, dndxi_q, nen):
         j10 += xe[i, 1] * dndxi_q[i, 0]
         j11 += xe[i, 1] * dndxi_q[i, 1]
     det = j00 * j11 - j01 * j10
-    grad = np.empty((nen, 2))
     for i in range(nen):
         # dN/dx_a = sum_b dN/dxi_b (J^-1)_ba
         grad[i, 0] = (dndxi_q[i, 0] * j11 - dndxi_q[i, 1] * j10) / det
         grad[i, 1] = (-dndxi_q[i, 0] * j01 + dndxi_q[i, 1] * j00) / det
-    return grad, det
+    return det
 
 
 @numba.njit(cache=True, parallel=True)
 def element_forces(x, v, dt, conn, dndxi, wq, mass_e, area0_e, s, eps_p, elastic_work, q_visc, alive, par, fe,
-                   diag):
+                   diag, scratch):
     """Advance every live element's stress from the half-step velocities v and write its nodal forces fe.
 
     elastic_work[e] accumulates the deviatoric stress work  int s:D dV dt  minus the plastic dissipation, so that
     it plus the EOS energy is the element's stored energy, consistent with its forces (as Dyna's internal energy).
     Work rates use the mid-step rule (old + new stress)/2 : D, which the central-difference force work matches.
     q_visc[e] keeps the artificial-viscous pressure of the previous step for that rule.
+    scratch (ne, 7 + nq, max(nen, nq), 2) is per-element work space (no allocation inside the loop), see `scratch_for`.
     """
     ne, nen = conn.shape
     nq = wq.shape[0]
@@ -75,36 +75,35 @@ def element_forces(x, v, dt, conn, dndxi, wq, mass_e, area0_e, s, eps_p, elastic
             fe[e, i, 1] = 0.0
         if not alive[e]:
             continue
-        xe = np.empty((nen, 2))
-        xm = np.empty((nen, 2))
-        ve = np.empty((nen, 2))
+        xe, xm, ve = scratch[e, 0], scratch[e, 1], scratch[e, 2]
+        grads = scratch[e, 3:3 + nq]
+        gmid = scratch[e, 3 + nq]
         for i in range(nen):
             for a in range(2):
                 xe[i, a] = x[conn[e, i], a]
                 ve[i, a] = v[conn[e, i], a]
                 xm[i, a] = xe[i, a] - 0.5 * dt * ve[i, a]
         # geometry at the end of the step: area, density, quadrature weights
-        grads = np.empty((nq, nen, 2))
-        dvol = np.empty(nq)
+        dvol = scratch[e, 4 + nq, :nq, 0]
+        dvol_mid = scratch[e, 4 + nq, :nq, 1]
+        dxx = scratch[e, 5 + nq, :nq, 0]
+        dyy = scratch[e, 5 + nq, :nq, 1]
+        dxy = scratch[e, 6 + nq, :nq, 0]
+        omega = scratch[e, 6 + nq, :nq, 1]
         area = 0.0
         for q in range(nq):
-            g, det = _jacobian(xe, dndxi[q], nen)
+            det = _jacobian(xe, dndxi[q], nen, grads[q])
             if det <= 0.0:
                 diag[e, D_INVERTED] = 1.0
-            grads[q] = g
             dvol[q] = wq[q] * det
             area += dvol[q]
         rho = mass_e[e] / area
         # mid-step velocity gradient: strain rates per point and the element-mean dilatation rate
         divv_mean = 0.0
         area_mid = 0.0
-        dxx = np.empty(nq)
-        dyy = np.empty(nq)
-        dxy = np.empty(nq)
-        omega = np.empty(nq)
-        dvol_mid = np.empty(nq)
         for q in range(nq):
-            g, det = _jacobian(xm, dndxi[q], nen)
+            g = gmid
+            det = _jacobian(xm, dndxi[q], nen, g)
             dvol_mid[q] = wq[q] * det
             l00 = l01 = l10 = l11 = 0.0  # l_ab = dv_a / dx_b
             for i in range(nen):
@@ -213,6 +212,11 @@ def _hourglass(xe, ve, grad, C, fe_e, diag, e, dt):
         fe_e[i, 0] -= C * qx * gamma[i]
         fe_e[i, 1] -= C * qy * gamma[i]
     diag[e, D_HOURGLASS] = C * (qx * qx + qy * qy) * dt
+
+
+def scratch_for(ne: int, nq: int, nen: int) -> np.ndarray:
+    """Work space for element_forces: coordinates, gradients and per-point rates of every element."""
+    return np.zeros((ne, 7 + nq, max(nen, nq), 2))
 
 
 @numba.njit(cache=True, parallel=True)

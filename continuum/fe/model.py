@@ -1,9 +1,11 @@
 """Explicit central-difference Lagrangian dynamics of one plane-strain body (lumped mass, geometry updated each step).
 
     a^n = (f_int^n + f_ext^n + f_contact^n) / M
-    v^{n+1/2} = v^{n-1/2} + dt a^n         (half a step at n = 0; prescribed velocities overwrite their components)
+    v^{n+1/2} = v^{n-1/2} + (dt_{n-1/2} + dt_{n+1/2})/2 a^n   (half a step at n = 0; prescribed velocities
+                                                                 overwrite their components)
     x^{n+1}   = x^n + dt v^{n+1/2}
     f_int^{n+1} from element stresses updated with v^{n+1/2} (continuum.fe.forces)
+dt = courant * min_e l_e / c_e, refreshed every few steps as the mesh deforms (unless the scene fixes dt).
 
 Energy bookkeeping (issue 4): kinetic + stored elastic + plastic + artificial-viscous + hourglass dissipation
 + eroded + contact penalty - external work stays at its initial value; `energy_error` is the departure.
@@ -115,10 +117,13 @@ class Body:
         self.alive = np.ones(ne, dtype=np.uint8)
         self.fe = np.zeros((ne, self.t_conn.shape[1], 2))
         self.diag = np.zeros((ne, forces.N_DIAG))
+        self.scratch = forces.scratch_for(ne, nq, self.t_conn.shape[1])
         self.f_int = np.zeros((nn, 2))
         self.end_velocity, self.windows, self.projectile = end_velocity, windows, projectile
         self.courant = courant
+        self.adaptive = dt <= 0
         self.dt = dt if dt > 0 else courant * self.stable_dt()
+        self.dt_prev = 0.0
         self.time, self.steps = 0.0, 0
         self.totals = dict.fromkeys(("plastic", "viscous", "hourglass", "eroded", "external_work"), 0.0)
         self.eroded_mass = 0.0
@@ -145,7 +150,8 @@ class Body:
 
     def _update(self, dt: float):
         forces.element_forces(self.x, self.v, dt, self.t_conn, self.disc.dndxi, self.disc.weights, self.mass_e,
-                              self.area0_e, self.s, self.eps_p, self.elastic_work, self.q_visc, self.alive, self.par, self.fe, self.diag)
+                              self.area0_e, self.s, self.eps_p, self.elastic_work, self.q_visc, self.alive, self.par, self.fe, self.diag,
+                              self.scratch)
         forces.gather_forces(self.fe, self.node_start, self.node_entries, self.f_int)
         d = self.diag
         self.totals["plastic"] += d[:, forces.D_PLASTIC].sum()
@@ -156,10 +162,18 @@ class Body:
             self.totals["eroded"] += d[newly, forces.D_ERODED].sum()
             self.eroded_mass += self.mass_e[newly].sum()
 
-    def advance(self):
-        """One central-difference step."""
-        dt = self.dt
-        h = 0.5 * dt if self.steps == 0 else dt  # v^{-1/2} -> v^{1/2} is half a step
+    def advance_to(self, t_target: float, refresh: int = 20):
+        """Central-difference steps up to t_target, the step re-limited by the Courant condition every `refresh`."""
+        while self.time < t_target * (1.0 - 1e-12):
+            if self.adaptive and self.steps % refresh == 0:
+                self.dt = self.courant * self.stable_dt()
+            self.advance(min(self.dt, t_target - self.time))
+
+    def advance(self, dt: float | None = None):
+        """One central-difference step of length dt (default self.dt); variable steps use the mean interval."""
+        dt = self.dt if dt is None else dt
+        h = 0.5 * (self.dt_prev + dt)  # v^{n-1/2} -> v^{n+1/2}; half a step at n = 0 (dt_prev = 0)
+        self.dt_prev = dt
         force = self.f_int.copy()
         external = np.zeros_like(force)
         if self.windows is not None:
@@ -220,6 +234,6 @@ class Body:
         if bad.any():
             e = int(np.flatnonzero(bad)[0])
             return f"element {e} inverted (det J <= 0) at centroid {self.x[self.t_conn[e]].mean(axis=0).round(3).tolist()}"
-        if self.dt > self.stable_dt():
-            return f"Courant limit broken: dt = {self.dt:.4g} > stable {self.stable_dt():.4g} (mesh compressed)"
+        if self.dt_prev > self.stable_dt():
+            return f"Courant limit broken: dt = {self.dt_prev:.4g} > stable {self.stable_dt():.4g} (mesh compressed)"
         return None

@@ -233,14 +233,12 @@ class Probes:
 def run(scene, out_dir=None, progress=True) -> Result:
     body = build_body(scene)
     t_end = scene.time.t_end
-    n_steps = max(1, math.ceil(t_end / body.dt))
-    body.dt = t_end / n_steps
+    n_steps = scene.output.observations  # one record per macro step; each takes many Courant-limited steps
     probes = Probes(body, scene)
     result = Result("fe", scene, out_dir, resolution={
         "nx": scene.resolution.nx, "ny": scene.resolution.ny, "elements": len(body.t_conn),
         "nodes": len(body.x), "element": scene.resolution.element, "quadrature": scene.resolution.quadrature,
-        "dt": body.dt, "steps": n_steps})
-    observe_every = max(1, n_steps // scene.output.observations)
+        "dt_initial": body.dt})
     snapshot_every = n_steps // (scene.output.snapshots + 1) if scene.output.snapshots else 0
 
     def observe():
@@ -259,13 +257,18 @@ def run(scene, out_dir=None, progress=True) -> Result:
             entry["png"] = str(Path("fields") / name)
             render(body, Path(out_dir) / entry["png"], title=f"{scene.name}  t = {body.time:.4g}")
 
-    run_steps(result, n_steps, body.advance, observe, body.health, lambda: state_arrays(body), save,
-              observe_every=observe_every, snapshot_every=snapshot_every, clock=lambda: body.time,
+    targets = iter(np.linspace(0.0, t_end, n_steps + 1)[1:])
+
+    def advance():
+        body.advance_to(next(targets))
+
+    run_steps(result, n_steps, advance, observe, body.health, lambda: state_arrays(body), save,
+              observe_every=1, snapshot_every=snapshot_every, clock=lambda: body.time,
               progress=progress, label=scene.name)
     result.final = {k: v[-1] for k, v in result.series.items() if k != "step"}
     scale = max(np.max(np.abs(result.array("external_work"))), body.energy0, 1e-300)
     result.final["energy_error_relative"] = float(np.max(np.abs(result.array("energy_error"))) / scale)
-    result.counters = {"element_updates": int(n_steps * len(body.t_conn)), "steps": n_steps}
+    result.counters = {"element_updates": int(body.steps * len(body.t_conn)), "steps": body.steps}
     if body.projectile is not None:
         perforated = _perforated(body)
         result.final["residual_velocity"] = float(np.hypot(*body.projectile.velocity)) if perforated else 0.0

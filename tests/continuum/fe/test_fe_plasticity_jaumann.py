@@ -74,7 +74,7 @@ def test_jaumann_keeps_invariants_of_a_rotating_prestressed_square():
         body.x = mid + 0.5 * dt * body.v
         forces.element_forces(body.x, body.v, dt, body.t_conn, body.disc.dndxi, body.disc.weights, body.mass_e,
                               body.area0_e, body.s, body.eps_p, body.elastic_work, body.q_visc, body.alive,
-                              body.par, body.fe, body.diag)
+                              body.par, body.fe, body.diag, body.scratch)
     sxx, syy, szz, sxy = body.s.reshape(-1, 4).T
     assert np.allclose(sxx + syy, 0.0, atol=1e-12)
     invariant = (sxx - syy) ** 2 + 4 * sxy ** 2

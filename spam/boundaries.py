@@ -1,0 +1,294 @@
+"""Boundaries: periodic, sheared periodic [book 5.9], reflecting walls [book 5.2], mirror images [book 5.4, 5.10].
+
+Mirror and sheared-periodic boundaries work through ghosts: image points that take part in every pair sum as
+ordinary neighbours j but are never integrated. Each ghost has a twin (the real particle it images), a
+reflection sign per axis, and affine maps for the values it carries,
+
+    v_ghost[b] = v_scale[b] * v_twin[b] + v_shift[b]        T_ghost = T_scale * T_twin + T_shift
+
+so that one mechanism serves every wall rule [book 5.4, 5.10; SPEC A.14.3-4]:
+
+=================  ===========================  ===============================================
+rule               velocity image               temperature image
+=================  ===========================  ===============================================
+free_slip          normal reversed              --
+no_slip/dynamic    2 U - v (U = wall velocity)  dynamic: 2 T_wall - T (wall value interpolates exactly)
+static             U                            static: T_wall
+insulated          --                           T (no heat flux through the wall)
+=================  ===========================  ===============================================
+
+Images are differentiated as if fixed (usual pair formulas, twin's properties), which is what conserves
+energy; the book's "doubled" mirror forces describe the physics of a moving image, not an extra factor of
+two in the formulas (SPEC A.14.3). A corner particle gets three images (reflections composed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+AXES = "xyz"
+KINDS = ("periodic", "sheared", "mirror", "reflecting", "open")
+VELOCITY_RULES = ("free_slip", "no_slip", "static", "dynamic")
+TEMPERATURE_RULES = ("insulated", "static", "dynamic")
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A plane x_axis = position with the value rules its images follow."""
+
+    axis: int
+    position: float
+    velocity: str = "free_slip"
+    wall_velocity: tuple = ()
+    temperature: str = "insulated"
+    T: float = 0.0
+
+    def maps(self, dim: int):
+        """(sign, v_scale, v_shift, T_scale, T_shift) of this wall's images."""
+        sign = np.ones(dim)
+        sign[self.axis] = -1.0
+        U = np.zeros(dim) if not self.wall_velocity else np.asarray(self.wall_velocity, dtype=float)
+        if self.velocity == "free_slip":
+            v_scale, v_shift = sign.copy(), np.zeros(dim)
+        elif self.velocity in ("no_slip", "dynamic"):
+            v_scale, v_shift = -np.ones(dim), 2.0 * U
+        else:  # static
+            v_scale, v_shift = np.zeros(dim), U.copy()
+        T_scale, T_shift = {"insulated": (1.0, 0.0), "static": (0.0, self.T), "dynamic": (-1.0, 2.0 * self.T)}[
+            self.temperature
+        ]
+        return sign, v_scale, v_shift, T_scale, T_shift
+
+
+@dataclass(frozen=True)
+class Boundaries:
+    """Per-axis boundary kinds of a box, its mirror walls, and the shear rate of a sheared-periodic box."""
+
+    kinds: tuple
+    lower: np.ndarray
+    upper: np.ndarray
+    walls: tuple = ()
+    shear_rate: float = 0.0
+    reflecting: tuple = field(default=())
+
+    @property
+    def dim(self) -> int:
+        return len(self.kinds)
+
+    @property
+    def length(self) -> np.ndarray:
+        return self.upper - self.lower
+
+    @property
+    def periodic(self) -> np.ndarray:
+        """Axes on which the nearest-image convention applies (sheared y is handled by ghosts)."""
+        return np.array([k == "periodic" for k in self.kinds], dtype=np.bool_)
+
+    @property
+    def sheared(self) -> bool:
+        return "sheared" in self.kinds
+
+    @property
+    def has_ghosts(self) -> bool:
+        return bool(self.walls) or self.sheared
+
+
+@numba.njit(cache=True)
+def _mirror_ghosts(x, n_real, h, axes, positions, signs, v_scales, v_shifts, T_scales, T_shifts):
+    """Images of points within h of each wall, then images of those images in the other walls (corners)."""
+    dim = x.shape[1]
+    nw = axes.size
+    cap = 4 * n_real + 8
+    gx = np.empty((cap, dim))
+    twin = np.empty(cap, dtype=np.int64)
+    sign = np.ones((cap, dim))
+    vs = np.ones((cap, dim))
+    vb = np.zeros((cap, dim))
+    ts = np.ones(cap)
+    tb = np.zeros(cap)
+    used = np.zeros((cap, nw), dtype=np.bool_)  # walls already applied to this ghost
+    n = 0
+    # first generation
+    for w in range(nw):
+        a = axes[w]
+        for i in range(n_real):
+            if abs(x[i, a] - positions[w]) < h:
+                if n == cap:
+                    return gx[:0], twin[:0], sign[:0], vs[:0], vb[:0], ts[:0], tb[:0], False
+                for b in range(dim):
+                    gx[n, b] = x[i, b]
+                    vs[n, b] = v_scales[w, b]
+                    vb[n, b] = v_shifts[w, b]
+                    sign[n, b] = signs[w, b]
+                gx[n, a] = 2.0 * positions[w] - x[i, a]
+                twin[n] = i
+                ts[n] = T_scales[w]
+                tb[n] = T_shifts[w]
+                used[n, w] = True
+                n += 1
+    # later generations: reflect images in walls of other axes (corners)
+    start = 0
+    while start < n:
+        stop = n
+        for g in range(start, stop):
+            for w in range(nw):
+                a = axes[w]
+                skip = False
+                for u in range(nw):
+                    if used[g, u] and axes[u] == a:
+                        skip = True
+                if skip or abs(gx[g, a] - positions[w]) >= h:
+                    continue
+                duplicate = False  # the same corner image reached through the walls in the other order
+                for k in range(stop, n):
+                    if twin[k] == twin[g]:
+                        same = True
+                        for b in range(dim):
+                            if gx[k, b] != (2.0 * positions[w] - gx[g, a] if b == a else gx[g, b]):
+                                same = False
+                        if same:
+                            duplicate = True
+                if duplicate:
+                    continue
+                if n == cap:
+                    return gx[:0], twin[:0], sign[:0], vs[:0], vb[:0], ts[:0], tb[:0], False
+                for b in range(dim):
+                    gx[n, b] = gx[g, b]
+                    sign[n, b] = sign[g, b] * signs[w, b]
+                    vs[n, b] = v_scales[w, b] * vs[g, b]
+                    vb[n, b] = v_scales[w, b] * vb[g, b] + v_shifts[w, b]
+                for u in range(nw):
+                    used[n, u] = used[g, u]
+                used[n, w] = True
+                gx[n, a] = 2.0 * positions[w] - gx[g, a]
+                twin[n] = twin[g]
+                ts[n] = T_scales[w] * ts[g]
+                tb[n] = T_scales[w] * tb[g] + T_shifts[w]
+                n += 1
+        start = stop
+    return gx[:n], twin[:n], sign[:n], vs[:n], vb[:n], ts[:n], tb[:n], True
+
+
+@numba.njit(cache=True)
+def _sheared_ghosts(x, n_real, h, lower, upper, offset):
+    """Images above and below a sheared-periodic box: y +- L with x shifted by +-offset (mod L) [book 5.9]."""
+    dim = x.shape[1]
+    Lx = upper[0] - lower[0]
+    Ly = upper[1] - lower[1]
+    n = 0
+    for i in range(n_real):
+        if x[i, 1] - lower[1] < h:
+            n += 1
+        if upper[1] - x[i, 1] < h:
+            n += 1
+    gx = np.empty((n, dim))
+    twin = np.empty(n, dtype=np.int64)
+    k = 0
+    for i in range(n_real):
+        for side in (1.0, -1.0):
+            near = x[i, 1] - lower[1] < h if side > 0 else upper[1] - x[i, 1] < h
+            if near:
+                for b in range(dim):
+                    gx[k, b] = x[i, b]
+                gx[k, 1] = x[i, 1] + side * Ly
+                s = x[i, 0] + side * offset - lower[0]
+                gx[k, 0] = lower[0] + s - Lx * np.floor(s / Lx)
+                twin[k] = i
+                k += 1
+    return gx, twin
+
+
+@numba.njit(cache=True)
+def wrap_sheared(x, lower, upper, offset):
+    """Map y back into the sheared box: crossing the top (bottom) moves x by -offset (+offset) [book 5.9].
+
+    The peculiar velocity is unchanged by the crossing."""
+    Lx = upper[0] - lower[0]
+    Ly = upper[1] - lower[1]
+    for p in range(x.shape[0]):
+        s = x[p, 1] - lower[1]
+        if s < 0.0 or s >= Ly:
+            k = np.floor(s / Ly)
+            x[p, 1] -= k * Ly
+            u = x[p, 0] - k * offset - lower[0]
+            x[p, 0] = lower[0] + u - Lx * np.floor(u / Lx)
+
+
+@numba.njit(cache=True)
+def reflect_walls(x, v, axes, lower, upper):
+    """Rigid energy-absorbing walls: a particle past a wall is put on it with zero normal velocity [book 5.2]."""
+    for p in range(x.shape[0]):
+        for k in range(axes.size):
+            a = axes[k]
+            if x[p, a] < lower[a]:
+                x[p, a] = lower[a]
+                v[p, a] = 0.0
+            elif x[p, a] > upper[a]:
+                x[p, a] = upper[a]
+                v[p, a] = 0.0
+
+
+class Ghosts:
+    """The current set of images: positions, twins and value maps; extends per-particle arrays to them."""
+
+    def __init__(self, boundaries: Boundaries, h: float):
+        self.b = boundaries
+        self.h = h
+        dim = boundaries.dim
+        walls = boundaries.walls
+        self.axes = np.array([w.axis for w in walls], dtype=np.int64)
+        self.positions = np.array([w.position for w in walls], dtype=np.float64)
+        maps = [w.maps(dim) for w in walls]
+        self.signs = np.array([m[0] for m in maps]).reshape(len(walls), dim)
+        self.v_scales = np.array([m[1] for m in maps]).reshape(len(walls), dim)
+        self.v_shifts = np.array([m[2] for m in maps]).reshape(len(walls), dim)
+        self.T_scales = np.array([m[3] for m in maps], dtype=np.float64)
+        self.T_shifts = np.array([m[4] for m in maps], dtype=np.float64)
+        self.count = 0
+
+    def build(self, x: np.ndarray, t: float) -> np.ndarray:
+        """Image positions for real positions x at time t (periodic coordinates already wrapped)."""
+        n = x.shape[0]
+        dim = x.shape[1]
+        if self.b.sheared:
+            offset = self.b.shear_rate * self.b.length[1] * t
+            gx, twin = _sheared_ghosts(x, n, self.h, self.b.lower, self.b.upper, offset)
+            m = twin.size
+            self.twin = twin
+            self.sign = np.ones((m, dim))
+            self.v_scale = np.ones((m, dim))
+            self.v_shift = np.zeros((m, dim))
+            self.T_scale = np.ones(m)
+            self.T_shift = np.zeros(m)
+        else:
+            out = _mirror_ghosts(x, n, self.h, self.axes, self.positions, self.signs, self.v_scales,
+                                 self.v_shifts, self.T_scales, self.T_shifts)
+            gx, self.twin, self.sign, self.v_scale, self.v_shift, self.T_scale, self.T_shift, ok = out
+            if not ok:
+                raise RuntimeError("more mirror images than 4 N: a wall lies inside the particle cloud")
+        self.count = self.twin.size
+        self.is_mirror = np.full(self.count, not self.b.sheared)
+        return gx
+
+    # value extension to the images --------------------------------------------------------------
+    def scalar(self, values: np.ndarray) -> np.ndarray:
+        """Copy a scalar (density, mass, pressure) to the images."""
+        return np.concatenate([values, values[self.twin]])
+
+    def velocity(self, v: np.ndarray) -> np.ndarray:
+        return np.concatenate([v, self.v_scale * v[self.twin] + self.v_shift])
+
+    def temperature(self, T: np.ndarray) -> np.ndarray:
+        return np.concatenate([T, self.T_scale * T[self.twin] + self.T_shift])
+
+    def velocity_gradient(self, grad_v: np.ndarray) -> np.ndarray:
+        """(grad v)[a, b] = d v_b / d x_a of an image: sign_a * v_scale_b * twin's."""
+        g = grad_v[self.twin] * self.sign[:, :, None] * self.v_scale[:, None, :]
+        return np.concatenate([grad_v, g])
+
+    def temperature_gradient(self, grad_T: np.ndarray) -> np.ndarray:
+        g = grad_T[self.twin] * self.sign * self.T_scale[:, None]
+        return np.concatenate([grad_T, g])

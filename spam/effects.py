@@ -1,0 +1,77 @@
+"""The physical terms a scene can list, with their parameters and the intermediate fields each one needs.
+
+The right-hand side is built from the listed effects only: a field that no listed effect needs (velocity
+gradient, temperature gradient, averaged velocity, density rate) is never allocated and the pass that would
+compute it is skipped [DESIGN: simulate only the effects a scene calls for].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from spam.scene.schema import Key, non_negative, positive
+
+
+@dataclass(frozen=True)
+class Effect:
+    """One physical term: its scene parameters, what it needs computed first, and what it adds."""
+
+    doc: str
+    schema: dict
+    needs: tuple = ()  # intermediate fields: "grad_v", "grad_T", "temperature", "v_average", "div_v"
+    adds: tuple = ()  # "acceleration", "energy_rate", "position_rate"
+
+
+EFFECTS: dict[str, Effect] = {
+    "pressure": Effect(
+        "symmetric pressure force and compression work, (P/rho^2)_i + (P/rho^2)_j [book 3.9]", {},
+        adds=("acceleration", "energy_rate")),
+    "viscosity": Effect(
+        "Newtonian viscous stress sigma = lambda div(v) I + eta (grad v + grad v^T), lambda = -eta (2D) [book 2.5]",
+        {"nu": Key(float, 0.0, "kinematic viscosity (eta = rho nu); give nu or eta", check=non_negative),
+         "eta": Key(float, 0.0, "shear viscosity", check=non_negative),
+         "lambda_": Key(float, float("nan"), "second viscosity; default -eta in 2D, -2 eta/3 in 3D (no bulk viscosity)")},
+        needs=("grad_v",), adds=("acceleration", "energy_rate")),
+    "heat_conduction": Effect(
+        "Fourier heat flux Q = -kappa grad T with the symmetric (Q/rho^2) divergence [book 2.5, 3.9, 5.8]",
+        {"D_T": Key(float, 0.0, "thermal diffusivity (kappa = rho c_v D_T); give D_T or kappa", check=non_negative),
+         "kappa": Key(float, 0.0, "thermal conductivity", check=non_negative)},
+        needs=("grad_T", "temperature"), adds=("energy_rate",)),
+    "gravity": Effect(
+        "uniform gravitational acceleration, potential energy -m g.r [book 2.2, 3.14]",
+        {"g": Key(list, doc="acceleration vector, e.g. [0.0, -0.05]", item=float)},
+        adds=("acceleration",)),
+    "damping": Effect(
+        "relaxation drag -v/tau [book 2.3, 3.14]",
+        {"tau": Key(float, doc="relaxation time", check=positive)},
+        adds=("acceleration",)),
+    "core": Effect(
+        "pair core repulsion phi = epsilon (1 - r^2/sigma^2)^4 for r < sigma [book 3.14, 3.15, 5.3]",
+        {"epsilon": Key(float, doc="core energy scale", check=positive),
+         "sigma": Key(float, doc="core range (<= h)", check=positive)},
+        adds=("acceleration",)),
+    "artificial_viscosity": Effect(
+        "von Neumann-Richtmyer viscosity in compression, DeltaP = alpha rho h c |div v| + beta rho h^2 (div v)^2 "
+        "[book 2.6, 3.13]",
+        {"form": Key(str, "pair", "per particle from div v, or per approaching pair", choices=("particle", "pair")),
+         "linear": Key(float, 1.0, "coefficient alpha of the linear term (book: 1)", check=non_negative),
+         "quadratic": Key(float, 1.0, "coefficient beta of the quadratic term (book: 1)", check=non_negative)},
+        adds=("acceleration", "energy_rate")),
+    "xsph": Effect(
+        "Monaghan's averaged velocity for the particle motion, r_dot = <v> [book 8.3, 8.4]", {},
+        needs=("v_average",), adds=("position_rate",)),
+}
+
+
+def effect_schemas() -> dict:
+    return {name: e.schema for name, e in EFFECTS.items()}
+
+
+def needed_fields(listed, artificial_viscosity_form: str | None = None) -> set:
+    """Intermediate fields required by the listed effects."""
+    needs = set()
+    for name in listed:
+        needs |= set(EFFECTS[name].needs)
+    if artificial_viscosity_form == "particle":
+        needs.add("div_v")
+    return needs

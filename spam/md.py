@@ -1,0 +1,170 @@
+"""Molecular dynamics with pair potentials, run from the same scene files as SPAM [book 1.9, 3.11, 7.2].
+
+Potentials phi(r), zero beyond their range:
+
+* ``kernel``      phi = epsilon w(r), a SPAM weight function as pair potential: with P = rho^2/2, SPAM is this MD
+                  (the Lucy-fluid isomorphism, book 3.11)
+* ``polynomial``  phi = epsilon (1 - r^2/sigma^2)^4, the book's short-ranged repulsion (1.9: epsilon = 100, sigma = 1)
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from spam import solver as spam_solver
+from spam.kernels import KERNELS, kernel, normalisation
+from spam.model import boundaries_from_scene
+from spam.neighbours import CellList, separation, wrap
+from spam.threads import threads_for
+from spam.scene.schema import Key, SceneError, Table, positive
+from spam.effects import EFFECTS
+
+POTENTIALS = ("kernel", "polynomial")
+
+SCHEMA = {
+    **{k: v for k, v in spam_solver.SCHEMA.items() if k not in ("resolution", "effects", "material")},
+    "material": {"mass": Key(float, 1.0, "particle mass", check=positive)},
+    "potential": {
+        "kind": Key(str, doc="pair potential", choices=POTENTIALS),
+        "epsilon": Key(float, 1.0, "energy scale", check=positive),
+        "sigma": Key(float, 1.0, "range of the polynomial potential", check=positive),
+        "kernel": Key(str, "lucy", "weight function used as potential (kind = 'kernel')", choices=tuple(KERNELS)),
+        "h": Key(float, 3.0, "range of the kernel potential", check=positive),
+    },
+    "effects": Table({k: EFFECTS[k].schema for k in ("gravity", "damping")}, "external forces"),
+}
+
+
+@numba.njit(cache=True, parallel=True)
+def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, norm, h, acc, energy, virial):
+    """a_i = -(1/m_i) sum_j phi'(r_ij) r_ij / r_ij; energy_i = 1/2 sum_j phi; virial_i = 1/2 sum_j r_ij F_ij."""
+    n, dim = acc.shape
+    sig2 = sigma * sigma
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        a_i = np.zeros(dim)
+        e_i = 0.0
+        if virial.size:
+            virial[i, :, :] = 0.0
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = 0.0
+            for a in range(dim):
+                dx[a] = separation(x, i, j, a, periodic, length)
+                r2 += dx[a] * dx[a]
+            if kind == 0:
+                w, dw_r, _ = kernel(kkind, norm, h, np.sqrt(r2))
+                phi, minus_dphi_r = eps * w, -eps * dw_r
+            else:
+                if r2 >= sig2:
+                    continue
+                u = 1.0 - r2 / sig2
+                phi, minus_dphi_r = eps * u * u * u * u, 8.0 * eps / sig2 * u * u * u
+            e_i += 0.5 * phi
+            for a in range(dim):
+                f = minus_dphi_r * dx[a]
+                a_i[a] += f / mass[i]
+                if virial.size:
+                    for b in range(dim):
+                        virial[i, b, a] += 0.5 * dx[b] * f
+        for a in range(dim):
+            acc[i, a] = a_i[a]
+        energy[i] = e_i
+
+
+class PairRates:
+    """Newton's equations for pair potentials, with the interface of `spam.rates.Rates`."""
+
+    def __init__(self, scene, n):
+        pot = scene.potential
+        self.b = boundaries_from_scene(scene)
+        self.D = scene.domain.dimension
+        self.mass = np.full(n, scene.material.mass)
+        self.kind = POTENTIALS.index(pot.kind)
+        self.eps, self.sigma = pot.epsilon, pot.sigma
+        self.kkind = KERNELS[pot.kernel]
+        self.h = pot.h
+        self.norm = normalisation(self.kkind, self.D, pot.h)
+        self.range = pot.h if pot.kind == "kernel" else pot.sigma
+        self.periodic = self.b.periodic
+        self.length = np.where(self.periodic, self.b.length, 1.0)
+        self.cells = CellList(self.D, self.range, self.b.lower, self.b.upper, self.periodic)
+        eff = scene.effects
+        self.gravity = np.asarray(eff.gravity.g) if "gravity" in eff else None
+        self.tau = eff.damping.tau if "damping" in eff else 0.0
+        self.ncomp = 2 * self.D
+        self.calls = {"forces": 0}
+        self.allocated = set()
+
+    def evaluate(self, y, t, with_energies=False):
+        """All per-particle fields at state y, time t (dict); the rates are under 'dy'."""
+        with threads_for(y.shape[0]):
+            return self._evaluate(y, t, with_energies)
+
+    def _evaluate(self, y, t, with_energies=False):
+        D, N = self.D, y.shape[0]
+        x = wrap(y[:, :D], self.b.lower, self.periodic, self.length) if self.periodic.any() else \
+            np.ascontiguousarray(y[:, :D])
+        v = y[:, D:]
+        nb, count = self.cells.build(x, N)
+        acc, energy = np.empty((N, D)), np.empty(N)
+        virial = np.empty((N, D, D)) if with_energies else np.zeros((0, 0, 0))
+        pair_forces(x, self.mass, nb, count, self.periodic, self.length, self.kind, self.eps, self.sigma,
+                    self.kkind, self.norm, self.h, acc, energy, virial)
+        self.calls["forces"] += 1
+        if self.gravity is not None:
+            acc += self.gravity
+        if self.tau:
+            acc -= v / self.tau
+        dy = np.concatenate([v, acc], axis=1)
+        return {"dy": dy, "x": x, "v": v, "e": energy / self.mass, "count": count, "virial": virial,
+                "core_energy": np.zeros(0), "mirror_energy": np.zeros(0)}
+
+    def __call__(self, y, t):
+        return self.evaluate(y, t)["dy"]
+
+    def post_step(self, y, t):
+        if self.periodic.any():
+            y[:, :self.D] = wrap(y[:, :self.D], self.b.lower, self.periodic, self.length)
+        return y
+
+
+class _MDModel:
+    """The few model attributes the shared diagnostics read."""
+
+    def __init__(self, rates):
+        self.mass, self.boundaries, self.dim, self.gravity = rates.mass, rates.b, rates.D, rates.gravity
+        self.n, self.h = rates.mass.size, rates.range
+
+
+def check(scene):
+    dim = scene.domain.dimension
+    kinds = [getattr(scene.boundaries, "xyz"[a]) for a in range(dim)]
+    if any(k not in ("periodic", "open") for k in kinds):
+        raise SceneError(f"boundaries {kinds!r}: molecular dynamics supports 'periodic' and 'open' here")
+    cutoff = scene.potential.h if scene.potential.kind == "kernel" else scene.potential.sigma
+    for a, k in enumerate(kinds):
+        L = scene.domain.upper[a] - scene.domain.lower[a]
+        if k == "periodic" and cutoff > 0.5 * L:
+            raise SceneError(f"potential range {cutoff!r} exceeds half the periodic box along {'xyz'[a]} ({L / 2!r})")
+    if "gravity" in scene.effects and len(scene.effects.gravity.g) != dim:
+        raise SceneError(f"key 'effects.gravity.g' = {scene.effects.gravity.g!r}: expected {dim} numbers")
+    t = scene.time
+    if (t.steps > 0) == (t.t_end > 0):
+        raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
+
+
+def initial_state(scene):
+    uniform = spam_solver._random(scene)
+    x = spam_solver.initial_positions(scene, uniform)
+    v = spam_solver.initial_velocities(scene, x.shape[0], x.shape[1], uniform)
+    rates = PairRates(scene, x.shape[0])
+    return np.concatenate([x, v], axis=1), _MDModel(rates), rates
+
+
+def run(scene, out_dir=None, progress=True):
+    return spam_solver.run(scene, out_dir, progress, state_factory=initial_state, solver_name="md")
+
+
+table = spam_solver.table

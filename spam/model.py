@@ -1,0 +1,107 @@
+"""The typed model a SPAM run is built from: the scene's physics turned into plain values once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from spam import eos
+from spam.boundaries import AXES, Boundaries, Wall
+from spam.effects import needed_fields
+from spam.kernels import KERNELS, normalisation
+
+
+@dataclass
+class Model:
+    """Everything the right-hand side needs, as plain values (no scene dicts below this line)."""
+
+    dim: int
+    kernel: int
+    h: float
+    norm: float
+    mass: np.ndarray
+    eos_kind: int
+    eos_params: np.ndarray
+    boundaries: Boundaries
+    continuity: bool = False
+    effects: tuple = ()
+    needs: frozenset = frozenset()
+    eta: float = 0.0
+    nu: float = 0.0
+    lambda_: float | None = None
+    kappa: float = 0.0
+    D_T: float = 0.0
+    gravity: np.ndarray | None = None
+    tau: float = 0.0
+    core_eps: float = 0.0
+    core_sigma: float = 1.0
+    av_form: str = ""
+    av_linear: float = 0.0
+    av_quadratic: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return self.mass.size
+
+    @property
+    def evolves_energy(self) -> bool:
+        return not eos.is_barotropic(self.eos_kind)
+
+    @property
+    def gamma(self) -> float:
+        return float(self.eos_params[4])
+
+    @property
+    def cv(self) -> float:
+        """Heat capacity per unit mass, k = m = 1: T = (gamma - 1) e."""
+        return 1.0 / (self.gamma - 1.0)
+
+
+def boundaries_from_scene(scene) -> Boundaries:
+    d = scene.domain
+    dim = d.dimension
+    lower = np.asarray(d.lower, dtype=float)
+    upper = np.asarray(d.upper, dtype=float)
+    b = scene.boundaries
+    kinds = tuple(getattr(b, AXES[a]) for a in range(dim))
+    walls = []
+    for a, kind in enumerate(kinds):
+        if kind != "mirror":
+            continue
+        for side, pos in (("lower", lower[a]), ("upper", upper[a])):
+            spec = getattr(b, f"{AXES[a]}_{side}")
+            walls.append(Wall(axis=a, position=float(pos), velocity=spec.velocity,
+                              wall_velocity=tuple(spec.wall_velocity), temperature=spec.temperature, T=spec.T))
+    return Boundaries(kinds=kinds, lower=lower, upper=upper, walls=tuple(walls), shear_rate=b.shear_rate)
+
+
+def model_from_scene(scene, n_particles: int) -> Model:
+    dim = scene.domain.dimension
+    res, mat, eff = scene.resolution, scene.material, scene.effects
+    kind, params = eos.eos_parameters(mat.eos, dim, B0=mat.B0, rho0=mat.rho0, n=mat.n, m=mat.m,
+                                      gamma=mat.gamma, P0=mat.P0)
+    listed = tuple(eff.keys())
+    av = eff.get("artificial_viscosity")
+    m = Model(
+        dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
+        mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
+        boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
+        needs=frozenset(needed_fields(listed, av.form if av else None)),
+    )
+    if "viscosity" in eff:
+        m.eta, m.nu = eff.viscosity.eta, eff.viscosity.nu
+        lam = eff.viscosity.lambda_
+        m.lambda_ = None if lam != lam else lam
+    if "heat_conduction" in eff:
+        m.kappa, m.D_T = eff.heat_conduction.kappa, eff.heat_conduction.D_T
+    if "gravity" in eff:
+        m.gravity = np.asarray(eff.gravity.g, dtype=float)
+    if "damping" in eff:
+        m.tau = eff.damping.tau
+    if "core" in eff:
+        m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
+    if av:
+        m.av_form, m.av_linear, m.av_quadratic = av.form, av.linear, av.quadratic
+    return m

@@ -1,0 +1,179 @@
+"""Neighbour search by cell lists, O(N), with nearest-image separations in periodic directions [book 4.10].
+
+Points 0..n_query-1 are the particles whose neighbours we want; points beyond that (ghosts: mirror or
+sheared-periodic images) are found as neighbours only. The result is a padded table `neighbours[i, :count[i]]`
+of indices j != i with |r_ij| < h, in a deterministic order (cells in a fixed order, particles in index order
+within a cell), so results do not depend on the thread count.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, inline="always")
+def separation(x, i, j, a, periodic, length):
+    """x_i - x_j along axis a, nearest image where the axis is periodic [book 1.9, 5.4].
+
+    Positions in periodic directions are kept inside the box (see `wrap`), so |x_i - x_j| < L there and one
+    conditional shift gives the nearest image.
+    """
+    d = x[i, a] - x[j, a]
+    if periodic[a]:
+        if d > 0.5 * length[a]:
+            d -= length[a]
+        elif d < -0.5 * length[a]:
+            d += length[a]
+    return d
+
+
+@numba.njit(cache=True, parallel=True)
+def wrap(x, lower, periodic, length):
+    """Copy of x with periodic coordinates mapped into [lower, lower + L) [book 1.9]."""
+    out = x.copy()
+    for p in numba.prange(x.shape[0]):
+        for a in range(x.shape[1]):
+            if periodic[a]:
+                s = x[p, a] - lower[a]
+                if s < 0.0 or s >= length[a]:
+                    s -= length[a] * np.floor(s / length[a])
+                    if s >= length[a]:  # round-off of a tiny negative s
+                        s = 0.0
+                out[p, a] = lower[a] + s
+    return out
+
+
+@numba.njit(cache=True)
+def _bin(x, lower, cell_size, ncell):
+    m, dim = x.shape
+    cell = np.empty(m, dtype=np.int64)
+    coords = np.empty((m, dim), dtype=np.int64)
+    for p in range(m):
+        c = 0
+        for a in range(dim):
+            k = int((x[p, a] - lower[a]) / cell_size[a])
+            if k >= ncell[a]:
+                k = ncell[a] - 1
+            elif k < 0:
+                k = 0
+            coords[p, a] = k
+            c = c * ncell[a] + k
+        cell[p] = c
+    return cell, coords
+
+
+@numba.njit(cache=True)
+def _counting_sort(cell, ncells):
+    """Stable order of points by cell, and the start of each cell in that order."""
+    start = np.zeros(ncells + 1, dtype=np.int64)
+    for p in range(cell.size):
+        start[cell[p] + 1] += 1
+    for c in range(ncells):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(cell.size, dtype=np.int64)
+    for p in range(cell.size):
+        order[fill[cell[p]]] = p
+        fill[cell[p]] += 1
+    return order, start
+
+
+@numba.njit(cache=True, parallel=True)
+def _fill(x, n_query, h, coords, start, order, ncell, offsets, periodic, length, neighbours, count):
+    m, dim = x.shape
+    h2 = h * h
+    capacity = neighbours.shape[1]
+    overflow = 0
+    for i in numba.prange(n_query):
+        n = 0
+        for o in range(offsets.shape[0]):
+            c = 0
+            skip = False
+            for a in range(dim):
+                k = coords[i, a] + offsets[o, a]
+                if periodic[a]:
+                    # with fewer than 3 cells some offsets alias the same cell: visit each cell once
+                    if (ncell[a] == 1 and offsets[o, a] != -1) or (ncell[a] == 2 and offsets[o, a] == 1):
+                        skip = True
+                    k %= ncell[a]
+                elif k < 0 or k >= ncell[a]:
+                    skip = True
+                c = c * ncell[a] + k
+            if skip:
+                continue
+            for s in range(start[c], start[c + 1]):
+                j = order[s]
+                if j == i:
+                    continue
+                r2 = 0.0
+                for a in range(dim):
+                    d = separation(x, i, j, a, periodic, length)
+                    r2 += d * d
+                if r2 < h2:
+                    if n < capacity:
+                        neighbours[i, n] = j
+                    n += 1
+        count[i] = n
+        if n > capacity:
+            overflow = max(overflow, n)
+    return overflow
+
+
+class CellList:
+    """Neighbours within h of each query point, rebuilt on demand; keeps its table between calls."""
+
+    def __init__(self, dim: int, h: float, lower, upper, periodic):
+        self.dim, self.h = int(dim), float(h)
+        self.lower = np.asarray(lower, dtype=np.float64)
+        self.upper = np.asarray(upper, dtype=np.float64)
+        self.periodic = np.asarray(periodic, dtype=np.bool_)
+        self.length = self.upper - self.lower
+        self.offsets = np.array(list(itertools.product((-1, 0, 1), repeat=self.dim)), dtype=np.int64)
+        self.neighbours = np.zeros((0, 8), dtype=np.int32)
+        self.count = np.zeros(0, dtype=np.int32)
+        self.builds = 0
+
+    def _grid(self, x):
+        lower = self.lower.copy()
+        extent = self.length.copy()
+        for a in range(self.dim):
+            if not self.periodic[a]:  # open or mirrored direction: cover every point, ghosts included
+                lower[a] = x[:, a].min()
+                extent[a] = max(x[:, a].max() - lower[a], self.h)
+        ncell = np.maximum((extent / self.h).astype(np.int64), 1)
+        return lower, extent / ncell, ncell
+
+    def build(self, x: np.ndarray, n_query: int):
+        """Neighbour table for points x[:n_query] among all of x (periodic coordinates already wrapped)."""
+        lower, cell_size, ncell = self._grid(x)
+        cell, coords = _bin(x, lower, cell_size, ncell)
+        order, start = _counting_sort(cell, int(np.prod(ncell)))
+        if self.neighbours.shape[0] != n_query:
+            self.neighbours = np.zeros((n_query, self.neighbours.shape[1]), dtype=np.int32)
+            self.count = np.zeros(n_query, dtype=np.int32)
+        while True:
+            overflow = _fill(x, n_query, self.h, coords, start, order, ncell, self.offsets, self.periodic,
+                             self.length, self.neighbours, self.count)
+            if overflow == 0:
+                break
+            self.neighbours = np.zeros((n_query, overflow + 8), dtype=np.int32)
+        self.builds += 1
+        return self.neighbours, self.count
+
+
+def brute_force(x: np.ndarray, n_query: int, h: float, periodic, length) -> list[set]:
+    """Reference neighbour sets by testing every pair (for tests)."""
+    periodic = np.asarray(periodic, dtype=bool)
+    length = np.asarray(length, dtype=np.float64)
+    out = []
+    for i in range(n_query):
+        d = x[i] - x
+        d[:, periodic] -= length[periodic] * np.floor(d[:, periodic] / length[periodic] + 0.5)
+        r2 = (d * d).sum(axis=1)
+        found = set(np.flatnonzero(r2 < h * h).tolist())
+        found.discard(i)
+        out.append(found)
+    return out

@@ -1,0 +1,194 @@
+"""The pair passes of the SPAM right-hand side, as race-free gathers over each particle's neighbours.
+
+Points 0..N-1 are real particles, N..M-1 images (ghosts); neighbour tables list j for i < N only. Every
+pass loops `for i in prange(N)` and writes only row i, so no two threads touch the same memory and the
+result does not depend on the thread count. Arrays for outputs that no listed effect needs are passed with
+zero length and their branch is skipped.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from spam.kernels import kernel
+from spam.neighbours import separation
+
+
+@numba.njit(cache=True, parallel=True)
+def density(x, mass, nb, count, kind, norm, h, periodic, length, rho):
+    """rho_i = sum_j m_j w_ij, self term included [book 3.6, 3.7]."""
+    dim = x.shape[1]
+    w0 = kernel(kind, norm, h, 0.0)[0]
+    for i in numba.prange(rho.size):
+        s = mass[i] * w0
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = 0.0
+            for a in range(dim):
+                d = separation(x, i, j, a, periodic, length)
+                r2 += d * d
+            s += mass[j] * kernel(kind, norm, h, np.sqrt(r2))[0]
+        rho[i] = s
+
+
+@numba.njit(cache=True, parallel=True)
+def gradients(x, v, T, rho, mass, nb, count, kind, norm, h, periodic, length, shear_rate,
+              grad_v, grad_T, rho_dot, v_average):
+    """Difference-form gradients and rates [book 3.12, 3.7, 8.4]:
+
+    (d v_b/d x_a)_i = sum_j (m_ij/rho_ij) (v_j - v_i)_b (grad_i w_ij)_a,   likewise grad T,
+    rho_dot_i = sum_j m_j (v_i - v_j) . grad_i w_ij,   <v>_i = v_i + sum_j (m_ij/rho_ij) (v_j - v_i) w_ij,
+    with rho_ij = (rho_i + rho_j)/2, m_ij = (m_i + m_j)/2. A sheared box adds the stream velocity difference.
+    """
+    n, dim = count.size, x.shape[1]
+    do_v, do_T, do_rho, do_avg = grad_v.size > 0, grad_T.size > 0, rho_dot.size > 0, v_average.size > 0
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        dv = np.empty(dim)
+        if do_v:
+            grad_v[i, :, :] = 0.0
+        if do_T:
+            grad_T[i, :] = 0.0
+        if do_avg:
+            v_average[i, :] = v[i, :]
+        rdot = 0.0
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = 0.0
+            for a in range(dim):
+                dx[a] = separation(x, i, j, a, periodic, length)
+                r2 += dx[a] * dx[a]
+            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+            for a in range(dim):
+                dv[a] = v[j, a] - v[i, a]
+            if dim > 1:
+                dv[0] -= shear_rate * dx[1]
+            f = 0.5 * (mass[i] + mass[j]) / (0.5 * (rho[i] + rho[j]))
+            if do_v:
+                for a in range(dim):
+                    for b in range(dim):
+                        grad_v[i, a, b] += f * dv[b] * dw_r * dx[a]
+            if do_T:
+                dT = T[j] - T[i]
+                for a in range(dim):
+                    grad_T[i, a] += f * dT * dw_r * dx[a]
+            if do_rho:
+                for a in range(dim):
+                    rdot -= mass[j] * dv[a] * dw_r * dx[a]
+            if do_avg:
+                for a in range(dim):
+                    v_average[i, a] += f * dv[a] * w
+        if do_rho:
+            rho_dot[i] = rdot
+
+
+@numba.njit(cache=True, parallel=True)
+def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h, periodic, length,
+           shear_rate, av_linear, av_quadratic, core_eps, core_sigma, is_ghost_mirror,
+           acc, e_dot, core_energy, mirror_energy, virial):
+    """Motion and energy equations [book 3.9]:
+
+    dv_i/dt = sum_j m_j [(sigma/rho^2)_i + (sigma/rho^2)_j] . grad_i w_ij                      (sigma = -P)
+    de_i/dt = 1/2 sum_j m_j [(sigma/rho^2)_i + (sigma/rho^2)_j] : (v_j - v_i) grad_i w_ij
+              - sum_j m_j [(Q/rho^2)_i + (Q/rho^2)_j] . grad_i w_ij
+
+    `s_iso` carries -P/rho^2 when the stress is isotropic, `s_tensor` the full sigma/rho^2 otherwise (one of
+    them has zero length). Pair artificial viscosity [book 3.13] adds -2 DeltaP_ij/rho_ij^2 for approaching
+    pairs; the core potential eps (1 - r^2/sigma^2)^4 [book 3.14] adds its repulsion. Per-particle core
+    energies (half of each pair, images split out) and the pair virial 1/2 sum_j r_ij (x) F_ij (for the
+    pressure tensor P V = sum m v v + virial) are accumulated when their arrays are non-empty.
+    """
+    n, dim = acc.shape
+    tensor = s_tensor.size > 0
+    iso = s_iso.size > 0
+    heat = q.size > 0
+    energy = e_dot.size > 0
+    pair_av = av_linear != 0.0 or av_quadratic != 0.0
+    core = core_eps != 0.0
+    want_core_energy = core_energy.size > 0
+    want_virial = virial.size > 0
+    n_real = n
+    sig2 = core_sigma * core_sigma
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        grad = np.empty(dim)
+        pair = np.empty(dim)
+        a_i = np.zeros(dim)
+        if want_virial:
+            virial[i, :, :] = 0.0
+        edot = 0.0
+        ecore = 0.0
+        emirror = 0.0
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = 0.0
+            for a in range(dim):
+                dx[a] = separation(x, i, j, a, periodic, length)
+                r2 += dx[a] * dx[a]
+            r = np.sqrt(r2)
+            w, dw_r, _ = kernel(kind, norm, h, r)
+            for a in range(dim):
+                grad[a] = dw_r * dx[a]
+            # velocity difference v_j - v_i (stream velocity added in a sheared box)
+            s_pair = 0.0
+            if iso:
+                s_pair = s_iso[i] + s_iso[j]
+            if pair_av:
+                vr = 0.0
+                for a in range(dim):
+                    dva = v[i, a] - v[j, a]
+                    if a == 0 and dim > 1:
+                        dva += shear_rate * dx[1]
+                    vr += dva * dx[a]
+                if vr < 0.0:
+                    m_ij = 0.5 * (mass[i] + mass[j])
+                    rho_ij = 0.5 * (rho[i] + rho[j])
+                    c_ij = 0.5 * (sound[i] + sound[j])
+                    u = vr * dw_r
+                    dP = av_linear * m_ij * h * c_ij * u + av_quadratic * m_ij * m_ij * h * h / rho_ij * u * u
+                    s_pair -= 2.0 * dP / (rho_ij * rho_ij)
+            for a in range(dim):
+                t = s_pair * grad[a]
+                if tensor:
+                    for b in range(dim):
+                        t += (s_tensor[i, a, b] + s_tensor[j, a, b]) * grad[b]
+                pair[a] = mass[j] * t
+            if energy:
+                work = 0.0
+                for a in range(dim):
+                    dva = v[j, a] - v[i, a]
+                    if a == 0 and dim > 1:
+                        dva -= shear_rate * dx[1]
+                    if tensor:
+                        for b in range(dim):
+                            work += (s_tensor[i, a, b] + s_tensor[j, a, b]) * dva * grad[b]
+                    work += s_pair * dva * grad[a]
+                edot += 0.5 * mass[j] * work
+                if heat:
+                    for a in range(dim):
+                        edot -= mass[j] * (q[i, a] + q[j, a]) * grad[a]
+            if core and r2 < sig2:
+                u = 1.0 - r2 / sig2
+                f = 8.0 * core_eps / sig2 * u * u * u / mass[i]
+                for a in range(dim):
+                    pair[a] += f * dx[a]
+                if want_core_energy:
+                    half = 0.5 * core_eps * u * u * u * u
+                    if j >= n_real and is_ghost_mirror[j - n_real]:
+                        emirror += half
+                    else:
+                        ecore += half
+            for a in range(dim):
+                a_i[a] += pair[a]
+            if want_virial:
+                for a in range(dim):
+                    for b in range(dim):
+                        virial[i, a, b] += 0.5 * mass[i] * dx[a] * pair[b]
+        for a in range(dim):
+            acc[i, a] = a_i[a]
+        if energy:
+            e_dot[i] = edot
+        if want_core_energy:
+            core_energy[i] = ecore
+            mirror_energy[i] = emirror

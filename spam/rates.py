@@ -1,0 +1,212 @@
+"""The SPAM right-hand side dy/dt = f(y, t), assembled from the scene's effects [book 4.3 rhs order].
+
+State layout: y has one row per particle, columns x (D), v (D), then e (ideal gas only) and rho (continuity
+density only). One evaluation:
+
+1. wrap periodic coordinates, add images (mirror or sheared-periodic ghosts), build the neighbour table;
+2. density by summation (or from the state);
+3. gradient pass, only for the fields the listed effects need (grad v, grad T, rho_dot, <v>);
+4. constitutive step on particles and images: P from the equation of state, stress, heat flux;
+5. force pass: acceleration and energy rate;
+6. body terms: gravity, damping, the sheared-box (SLLOD) correction.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+
+from spam import eos, passes
+from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
+from spam.model import Model
+from spam.neighbours import CellList, wrap
+from spam.threads import threads_for
+
+EMPTY1 = np.zeros(0)
+EMPTY2 = np.zeros((0, 0))
+EMPTY3 = np.zeros((0, 0, 0))
+
+
+class Rates:
+    """f(y, t) for one model; also the per-particle fields behind the diagnostics (`fields`)."""
+
+    def __init__(self, model: Model):
+        self.m = model
+        D, b = model.dim, model.boundaries
+        self.D = D
+        self.col_e = 2 * D if model.evolves_energy else -1
+        self.col_rho = 2 * D + (1 if model.evolves_energy else 0) if model.continuity else -1
+        self.ncomp = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0)
+        self.periodic = b.periodic
+        self.any_periodic = bool(self.periodic.any())
+        self.length = np.where(self.periodic, b.length, 1.0)
+        self.cells = CellList(D, model.h, b.lower, b.upper, self.periodic)
+        self.ghosts = Ghosts(b, model.h) if b.has_ghosts else None
+        self.shear_rate = b.shear_rate if b.sheared else 0.0
+        self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
+        self.y_centre = 0.5 * (b.lower[1] + b.upper[1]) if b.sheared else 0.0
+        self.has = set(model.effects)
+        self.tensor = "viscosity" in self.has
+        self.calls = Counter()  # pass name -> number of calls
+        self.allocated = set()  # names of intermediate fields ever allocated
+        self.last = {}
+
+    # -- boundaries --------------------------------------------------------------------------------
+    def positions(self, y: np.ndarray, t: float) -> np.ndarray:
+        """Positions mapped into the box (periodic wrap, sheared-box crossing), as a new array."""
+        b, D = self.m.boundaries, self.D
+        x = wrap(y[:, :D], b.lower, self.periodic, self.length) if self.any_periodic else y[:, :D].copy()
+        if b.sheared:
+            wrap_sheared(x, b.lower, b.upper, b.shear_rate * b.length[1] * t)
+        return x
+
+    def post_step(self, y: np.ndarray, t: float) -> np.ndarray:
+        """After a full step: keep positions in the box and apply the reflecting walls [book 5.2; SPEC A.13.1]."""
+        D = self.D
+        y[:, :D] = self.positions(y, t)
+        if self.reflecting_axes.size:
+            b = self.m.boundaries
+            reflect_walls(y[:, :D], y[:, D:2 * D], self.reflecting_axes, b.lower, b.upper)
+        return y
+
+    # -- helpers ---------------------------------------------------------------------------------
+    def _extend(self, how, values):
+        if self.ghosts is None:
+            return values
+        return getattr(self.ghosts, how)(values)
+
+    def _field(self, name, shape):
+        self.allocated.add(name)
+        return np.empty(shape)
+
+    # -- the right-hand side ------------------------------------------------------------------
+    def evaluate(self, y, t, with_energies=False):
+        """All per-particle fields at state y, time t (dict); the rates are under 'dy'."""
+        with threads_for(y.shape[0]):
+            return self._evaluate(y, t, with_energies)
+
+    def _evaluate(self, y: np.ndarray, t: float, with_energies: bool = False):
+        m, D, N = self.m, self.D, y.shape[0]
+        x = self.positions(y, t)
+        v = np.ascontiguousarray(y[:, D:2 * D])
+        if self.ghosts is not None:
+            gx = self.ghosts.build(x, t)
+            X = np.concatenate([x, gx])
+            ghost_mirror = self.ghosts.is_mirror
+        else:
+            X = np.ascontiguousarray(x)
+            ghost_mirror = np.zeros(0, dtype=np.bool_)
+        nb, count = self.cells.build(X, N)
+        self.calls["neighbours"] += 1
+        mass = self._extend("scalar", m.mass)
+
+        if m.continuity:
+            rho = y[:, self.col_rho].copy()
+        else:
+            rho = np.empty(N)
+            passes.density(X, mass, nb, count, m.kernel, m.norm, m.h, self.periodic, self.length, rho)
+            self.calls["density"] += 1
+        rho_all = self._extend("scalar", rho)
+        v_all = self._extend("velocity", v)
+
+        e_state = y[:, self.col_e] if self.col_e >= 0 else np.zeros(N)
+        if m.evolves_energy:
+            T = (m.gamma - 1.0) * e_state
+            T_all = self._extend("temperature", T)
+            e_all = T_all / (m.gamma - 1.0)
+        else:
+            T = T_all = None
+            e_all = np.zeros(rho_all.size)
+
+        # gradient pass: only the fields some listed effect needs
+        needs = set(m.needs) | ({"div_v"} if m.continuity else set())
+        grad_v = self._field("grad_v", (N, D, D)) if "grad_v" in needs else EMPTY3
+        grad_T = self._field("grad_T", (N, D)) if "grad_T" in needs else EMPTY2
+        rho_dot = self._field("rho_dot", N) if "div_v" in needs else EMPTY1
+        v_avg = self._field("v_average", (N, D)) if "v_average" in needs else EMPTY2
+        if grad_v.size or grad_T.size or rho_dot.size or v_avg.size:
+            passes.gradients(X, v_all, T_all if T_all is not None else EMPTY1, rho_all, mass, nb, count,
+                             m.kernel, m.norm, m.h, self.periodic, self.length, self.shear_rate,
+                             grad_v, grad_T, rho_dot, v_avg)
+            self.calls["gradients"] += 1
+
+        # constitutive step on particles and images
+        M = rho_all.size
+        P, e_int, sound = np.empty(M), np.empty(M), np.empty(M)
+        eos.evaluate(m.eos_kind, m.eos_params, rho_all, e_all, P, e_int, sound)
+        if "pressure" not in self.has:
+            P_force = np.zeros(M)
+        else:
+            P_force = P.copy()
+        if m.av_form == "particle":
+            div_v = self._extend("scalar", -rho_dot / rho)
+            compress = np.minimum(div_v, 0.0)
+            P_force += rho_all * (m.av_linear * m.h * sound * (-compress) + m.av_quadratic * m.h**2 * compress**2)
+        inv_rho2 = 1.0 / (rho_all * rho_all)
+        if self.tensor:
+            gv = self._extend("velocity_gradient", grad_v)
+            eta = m.eta if m.eta > 0 else m.nu * rho_all
+            eta = np.broadcast_to(eta, (M,))
+            lam = (m.lambda_ if m.lambda_ is not None else (-eta if D == 2 else -2.0 * eta / 3.0)) \
+                if D > 1 else np.zeros(M)
+            div = np.trace(gv, axis1=1, axis2=2)
+            sigma = (np.asarray(lam) * div - P_force)[:, None, None] * np.eye(D) + \
+                eta[:, None, None] * (gv + gv.transpose(0, 2, 1))
+            s_tensor = np.ascontiguousarray(sigma * inv_rho2[:, None, None])
+            s_iso = EMPTY1
+            self.allocated.add("stress")
+        else:
+            s_tensor = EMPTY3
+            s_iso = -P_force * inv_rho2
+        if "heat_conduction" in self.has:
+            gT = self._extend("temperature_gradient", grad_T)
+            kappa = m.kappa if m.kappa > 0 else m.D_T * m.cv * rho_all
+            Q = -np.broadcast_to(kappa, (M,))[:, None] * gT
+            q = np.ascontiguousarray(Q * inv_rho2[:, None])
+            self.allocated.add("heat_flux")
+        else:
+            q = EMPTY2
+
+        # force pass
+        acc = np.empty((N, D))
+        e_dot = np.empty(N) if m.evolves_energy else EMPTY1
+        core_e = np.empty(N) if with_energies and m.core_eps else EMPTY1
+        mirror_e = np.empty(N) if with_energies and m.core_eps else EMPTY1
+        virial = np.empty((N, D, D)) if with_energies else EMPTY3
+        pair_av = m.av_form == "pair"
+        passes.forces(X, v_all, mass, rho_all, s_iso, s_tensor, q, sound, nb, count, m.kernel, m.norm, m.h,
+                      self.periodic, self.length, self.shear_rate,
+                      m.av_linear if pair_av else 0.0, m.av_quadratic if pair_av else 0.0,
+                      m.core_eps, m.core_sigma, ghost_mirror, acc, e_dot, core_e, mirror_e, virial)
+        self.calls["forces"] += 1
+
+        # body terms
+        if m.gravity is not None:
+            acc += m.gravity
+        if m.tau:
+            acc -= v / m.tau
+        dy = np.empty((N, self.ncomp))
+        dy[:, :D] = v_avg if v_avg.size else v
+        if self.shear_rate:
+            dy[:, 0] += self.shear_rate * (x[:, 1] - self.y_centre)
+            acc[:, 0] -= self.shear_rate * v[:, 1]
+        dy[:, D:2 * D] = acc
+        if self.col_e >= 0:
+            dy[:, self.col_e] = e_dot
+        if self.col_rho >= 0:
+            dy[:, self.col_rho] = rho_dot
+        out = {"dy": dy, "rho": rho, "P": P[:N], "e": e_int[:N], "sound": sound[:N], "x": x, "v": v,
+               "count": count}
+        if with_energies:
+            out["core_energy"] = core_e
+            out["mirror_energy"] = mirror_e
+            out["virial"] = virial
+        if self.tensor:
+            out["stress"] = s_tensor[:N] * (rho * rho)[:, None, None]
+        if T is not None:
+            out["T"] = T
+        return out
+
+    def __call__(self, y: np.ndarray, t: float) -> np.ndarray:
+        return self.evaluate(y, t)["dy"]

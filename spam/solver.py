@@ -1,0 +1,326 @@
+"""The SPAM solver: scene -> initial state -> time loop -> result [book 4.3 program structure]."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from spam import eos
+from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES
+from spam.diagnostics import diagnostics, health
+from spam.effects import effect_schemas
+from spam.integrators import INTEGRATORS
+from spam.kernels import KERNELS
+from spam.lattices import TRIANGULAR_SPACING, random_points, square, triangular
+from spam.model import model_from_scene
+from spam.portable_random import PortableRandom
+from spam.rates import Rates
+from spam.result import Result, run_steps
+from spam.scene.schema import Key, SceneError, Table, non_negative, positive
+
+_WALL = {
+    "velocity": Key(str, "free_slip", "image velocity rule", choices=VELOCITY_RULES),
+    "wall_velocity": Key(list, [], "velocity U of the wall (no_slip/dynamic/static rules)", item=float),
+    "temperature": Key(str, "insulated", "image temperature rule", choices=TEMPERATURE_RULES),
+    "T": Key(float, 0.0, "wall temperature (static/dynamic rules)"),
+}
+
+META = {
+    "name": Key(str, doc="scene name"),
+    "solver": Key(str, doc="solver that runs this scene"),
+    "book_section": Key(str, "", "book section the scene reproduces"),
+    "description": Key(str, "", "what the scene is"),
+}
+
+SCHEMA = {
+    "scene": META,
+    "domain": {
+        "dimension": Key(int, 2, "number of space dimensions", choices=(1, 2, 3)),
+        "lower": Key(list, doc="lower corner of the box", item=float),
+        "upper": Key(list, doc="upper corner of the box", item=float),
+    },
+    "boundaries": {
+        **{AXES[a]: Key(str, "open", f"boundary kind along {AXES[a]}", choices=KINDS) for a in range(3)},
+        "shear_rate": Key(float, 0.0, "strain rate d v_x / d y of a sheared-periodic box (y = 'sheared')"),
+        **{f"{AXES[a]}_{s}": dict(_WALL) for a in range(3) for s in ("lower", "upper")},
+    },
+    "material": {
+        "mass": Key(float, 1.0, "particle mass", check=positive),
+        "eos": Key(str, "ideal_gas", "equation of state", choices=eos.NAMES),
+        "B0": Key(float, 1.0, "bulk modulus scale B0", check=positive),
+        "rho0": Key(float, 1.0, "reference density rho0", check=positive),
+        "n": Key(float, 3.0, "upper power of the power-difference law", check=positive),
+        "m": Key(float, 2.0, "lower power of the power-difference law", check=positive),
+        "gamma": Key(float, 0.0, "adiabatic index of the ideal gas (0: 1 + 2/D)", check=non_negative),
+        "P0": Key(float, 1.0, "isothermal pressure at rho0", check=positive),
+    },
+    "initial": {
+        "lattice": Key(str, "square", "arrangement", choices=("square", "triangular", "random", "file")),
+        "counts": Key(list, [], "lattice sites per axis (square, triangular)", item=int),
+        "N": Key(int, 0, "number of random points", check=non_negative),
+        "spacing": Key(float, 0.0, "lattice spacing (0: from density)", check=non_negative),
+        "density": Key(float, 1.0, "number density that sets the spacing", check=positive),
+        "origin": Key(list, [], "first lattice site (default: half a spacing inside the lower corner)", item=float),
+        "region_lower": Key(list, [], "lower corner of the random region (default: the box)", item=float),
+        "region_upper": Key(list, [], "upper corner of the random region (default: the box)", item=float),
+        "displacement": Key(float, 0.0, "random displacement amplitude (uniform in +-a per axis)", check=non_negative),
+        "velocity": Key(str, "zero", "initial velocities", choices=("zero", "random")),
+        "velocity_amplitude": Key(float, 1.0, "random velocities uniform in +-amplitude", check=non_negative),
+        "kinetic_energy": Key(float, 0.0, "rescale velocities to this kinetic energy (0: no rescaling)",
+                              check=non_negative),
+        "remove_drift": Key(bool, True, "subtract the centre-of-mass velocity"),
+        "rng": Key(str, "numpy", "random numbers: numpy (seeded) or the book's portable generator",
+                   choices=("numpy", "book")),
+        "seed": Key(int, 1, "seed of the numpy generator"),
+        "e": Key(float, 0.0, "specific internal energy (ideal gas)"),
+        "file": Key(str, "", "npz file with x (and v) for lattice = 'file'"),
+    },
+    "resolution": {
+        "kernel": Key(str, "lucy", "weight function", choices=tuple(KERNELS)),
+        "h": Key(float, doc="support radius of the weight function", check=positive),
+        "density": Key(str, "summation", "density by summation or by the continuity equation",
+                       choices=("summation", "continuity")),
+    },
+    "time": {
+        "dt": Key(float, doc="time step", check=positive),
+        "steps": Key(int, 0, "number of steps (or give t_end)", check=non_negative),
+        "t_end": Key(float, 0.0, "end time (steps = round(t_end/dt))", check=non_negative),
+        "integrator": Key(str, "rk4", "time integrator", choices=tuple(INTEGRATORS)),
+    },
+    "output": {
+        "every": Key(int, 10, "diagnostics every this many steps", check=positive),
+        "snapshots": Key(int, 0, "field snapshot every this many steps (0: first and last)", check=non_negative),
+    },
+    "effects": Table(effect_schemas(), "physical terms, one table each"),
+}
+
+
+# ---- initial state ------------------------------------------------------------------------------------
+
+def _random(scene):
+    ini = scene.initial
+    if ini.rng == "book":
+        gen = PortableRandom()
+        return lambda shape: gen.uniform(int(np.prod(shape))).reshape(shape)
+    rng = np.random.default_rng(ini.seed)
+    return lambda shape: rng.random(shape)
+
+
+def initial_positions(scene, uniform) -> np.ndarray:
+    ini, dom = scene.initial, scene.domain
+    dim = dom.dimension
+    lower = np.asarray(dom.lower, dtype=float)
+    if ini.lattice in ("square", "triangular"):
+        if len(ini.counts) != dim or min(ini.counts, default=0) <= 0:
+            raise SceneError(f"key 'initial.counts' = {ini.counts!r}: expected {dim} positive integers")
+        if ini.lattice == "triangular" and dim != 2:
+            raise SceneError(f"key 'initial.lattice' = 'triangular': only in 2 dimensions (domain.dimension = {dim})")
+        base = TRIANGULAR_SPACING / np.sqrt(ini.density) if ini.lattice == "triangular" else \
+            ini.density ** (-1.0 / dim)
+        d = ini.spacing or base
+        if ini.origin and len(ini.origin) != dim:
+            raise SceneError(f"key 'initial.origin' = {ini.origin!r}: expected {dim} numbers")
+        if ini.lattice == "square":
+            origin = np.asarray(ini.origin) if ini.origin else lower + 0.5 * d
+            x = square(ini.counts, d, origin)
+        else:
+            origin = np.asarray(ini.origin) if ini.origin else lower + np.array([0.25 * d, 0.25 * d * np.sqrt(3)])
+            x = triangular(ini.counts, d, origin)
+    elif ini.lattice == "random":
+        if ini.N <= 0:
+            raise SceneError(f"key 'initial.N' = {ini.N!r}: expected a positive number of random points")
+        lo = np.asarray(ini.region_lower or dom.lower, dtype=float)
+        hi = np.asarray(ini.region_upper or dom.upper, dtype=float)
+        x = lo + (hi - lo) * uniform((ini.N, dim))
+    else:
+        try:
+            data = np.load(ini.file)
+            x = np.asarray(data["x"], dtype=float)
+        except (OSError, KeyError) as exc:
+            raise SceneError(f"key 'initial.file' = {ini.file!r}: cannot read x from it ({exc})") from None
+    if ini.displacement:
+        x = x + ini.displacement * (2.0 * uniform(x.shape) - 1.0)
+    return x
+
+
+def initial_velocities(scene, n, dim, uniform) -> np.ndarray:
+    ini = scene.initial
+    if ini.velocity == "zero":
+        v = np.zeros((n, dim))
+    else:
+        v = ini.velocity_amplitude * (2.0 * uniform((n, dim)) - 1.0)
+    if ini.remove_drift and n > 1:
+        v -= v.mean(axis=0)
+    if ini.kinetic_energy:
+        ke = 0.5 * scene.material.mass * (v * v).sum()
+        if ke == 0:
+            raise SceneError("key 'initial.kinetic_energy' needs non-zero initial velocities (initial.velocity)")
+        v *= np.sqrt(ini.kinetic_energy / ke)
+    return v
+
+
+def initial_state(scene):
+    """(y0, model): packed state and the typed model."""
+    uniform = _random(scene)
+    x = initial_positions(scene, uniform)
+    n, dim = x.shape
+    v = initial_velocities(scene, n, dim, uniform)
+    if scene.initial.lattice == "file":
+        data = np.load(scene.initial.file)
+        if "v" in data:
+            v = np.asarray(data["v"], dtype=float)
+    model = model_from_scene(scene, n)
+    rates = Rates(model)
+    y = np.zeros((n, rates.ncomp))
+    y[:, :dim], y[:, dim:2 * dim] = x, v
+    if rates.col_e >= 0:
+        y[:, rates.col_e] = scene.initial.e
+    if rates.col_rho >= 0:  # continuity density starts from the summed density
+        y[:, rates.col_rho] = rates.evaluate(y, 0.0)["rho"]
+    return y, model, rates
+
+
+# ---- cross-key checks -------------------------------------------------------------------------------
+
+def check(scene):
+    """Cross-key validation, before any computation."""
+    dom, b, res, eff = scene.domain, scene.boundaries, scene.resolution, scene.effects
+    dim = dom.dimension
+    for key in ("lower", "upper"):
+        if len(getattr(dom, key)) != dim:
+            raise SceneError(f"key 'domain.{key}' = {getattr(dom, key)!r}: expected {dim} numbers")
+    lower, upper = np.asarray(dom.lower), np.asarray(dom.upper)
+    for a in range(dim):
+        if upper[a] <= lower[a]:
+            raise SceneError(f"key 'domain.upper' = {dom.upper!r}: each must exceed domain.lower = {dom.lower!r}")
+        kind = getattr(b, AXES[a])
+        if kind in ("periodic", "sheared") and res.h > 0.5 * (upper[a] - lower[a]):
+            raise SceneError(f"key 'resolution.h' = {res.h!r}: must not exceed half the periodic box along "
+                             f"{AXES[a]}, {0.5 * (upper[a] - lower[a])!r}")
+    for a in range(dim, 3):
+        if getattr(b, AXES[a]) != "open":
+            raise SceneError(f"key 'boundaries.{AXES[a]}' = {getattr(b, AXES[a])!r}: the scene has {dim} dimensions")
+    kinds = [getattr(b, AXES[a]) for a in range(dim)]
+    if "sheared" in kinds and (dim < 2 or kinds[1] != "sheared" or kinds[0] != "periodic"
+                               or kinds.count("sheared") != 1):
+        raise SceneError("key 'boundaries.y' = 'sheared': a sheared-periodic box needs x = 'periodic' and "
+                         "y = 'sheared' (shear flow along x, gradient along y)")
+    if "sheared" in kinds and "mirror" in kinds:
+        raise SceneError("boundaries: sheared-periodic and mirror boundaries cannot be combined")
+    if b.shear_rate and "sheared" not in kinds:
+        raise SceneError(f"key 'boundaries.shear_rate' = {b.shear_rate!r}: needs boundaries.y = 'sheared'")
+    gas = scene.material.eos == "ideal_gas"
+    for a in range(dim):
+        for side in ("lower", "upper"):
+            wall = getattr(b, f"{AXES[a]}_{side}")
+            if wall.temperature != "insulated" and not gas:
+                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.temperature' = {wall.temperature!r}: needs a "
+                                 f"temperature, which material.eos = {scene.material.eos!r} does not provide")
+            if wall.wall_velocity and len(wall.wall_velocity) != dim:
+                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.wall_velocity' = {wall.wall_velocity!r}: "
+                                 f"expected {dim} numbers")
+    if "heat_conduction" in eff:
+        if not gas:
+            raise SceneError(f"effect 'heat_conduction' needs a temperature field; material.eos = "
+                             f"{scene.material.eos!r} provides none (use 'ideal_gas')")
+        hc = eff.heat_conduction
+        if (hc.D_T > 0) == (hc.kappa > 0):
+            raise SceneError(f"key 'effects.heat_conduction': give exactly one of D_T or kappa > 0 "
+                             f"(D_T = {hc.D_T!r}, kappa = {hc.kappa!r})")
+    if "viscosity" in eff:
+        vi = eff.viscosity
+        if (vi.nu > 0) == (vi.eta > 0):
+            raise SceneError(f"key 'effects.viscosity': give exactly one of nu or eta > 0 "
+                             f"(nu = {vi.nu!r}, eta = {vi.eta!r})")
+    if "gravity" in eff and len(eff.gravity.g) != dim:
+        raise SceneError(f"key 'effects.gravity.g' = {eff.gravity.g!r}: expected {dim} numbers")
+    if "core" in eff and eff.core.sigma > res.h:
+        raise SceneError(f"key 'effects.core.sigma' = {eff.core.sigma!r}: must not exceed resolution.h = {res.h!r}")
+    if scene.material.eos == "power_difference" and scene.material.n <= scene.material.m:
+        raise SceneError(f"key 'material.n' = {scene.material.n!r}: must exceed material.m = {scene.material.m!r}")
+    t = scene.time
+    if (t.steps > 0) == (t.t_end > 0):
+        raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
+    # the particles themselves: inside the domain wherever the boundary is not open
+    x = initial_positions(scene, _random(scene))
+    if x.shape[1] != dim:
+        raise SceneError(f"key 'initial.file' = {scene.initial.file!r}: positions have {x.shape[1]} "
+                         f"coordinates, the domain {dim}")
+    for a in range(dim):
+        if kinds[a] == "open":
+            continue
+        outside = (x[:, a] < lower[a]) | (x[:, a] > upper[a])
+        if outside.any():
+            i = int(np.flatnonzero(outside)[0])
+            raise SceneError(f"initial state: particle {i} at {AXES[a]} = {x[i, a]!r} lies outside the domain "
+                             f"[{lower[a]!r}, {upper[a]!r}] (check initial.counts, spacing, origin)")
+
+
+# ---- the run ------------------------------------------------------------------------------------
+
+def steps_of(scene) -> int:
+    t = scene.time
+    return t.steps or int(round(t.t_end / t.dt))
+
+
+def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam") -> Result:
+    """Integrate the scene; `state_factory(scene) -> (y0, model, rates)` lets molecular dynamics share the loop."""
+    y, model, rates = state_factory(scene)
+    dt, n_steps = scene.time.dt, steps_of(scene)
+    step = INTEGRATORS[scene.time.integrator]
+    resolution = {"N": model.n, "h": model.h, "dt": dt, "steps": n_steps}
+    if "resolution" in scene:
+        resolution["kernel"] = scene.resolution.kernel
+    result = Result(solver_name, scene, out_dir, resolution=resolution)
+    clock = {"t": 0.0, "y": y}
+
+    def advance():
+        y_new = step(rates, clock["y"], clock["t"], dt)
+        clock["t"] += dt
+        clock["y"] = rates.post_step(y_new, clock["t"])
+
+    def observe():
+        fields = rates.evaluate(clock["y"], clock["t"], with_energies=True)
+        clock["fields"] = fields
+        return {"time": clock["t"], **diagnostics(model, fields)}
+
+    def state():
+        return {"y": clock["y"].copy(), "time": clock["t"]}
+
+    def save(n, tag, st):
+        import meshio
+
+        f = rates.evaluate(st["y"], st["time"])
+        D = model.dim
+        points = np.zeros((model.n, 3))
+        points[:, :D] = f["x"]
+        data = {"velocity": np.pad(f["v"], ((0, 0), (0, 3 - D))), "internal_energy": f["e"]}
+        data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P")) if key in f})
+        mesh = meshio.Mesh(points, [("vertex", np.arange(model.n).reshape(-1, 1))], point_data=data)
+        result.snapshot(n, st["time"], mesh=mesh, arrays={"x": f["x"], "v": f["v"], "y": st["y"]}, tag=tag)
+
+    run_steps(result, n_steps, advance, observe, lambda: health(clock["fields"]), state, save,
+              observe_every=scene.output.every, snapshot_every=scene.output.snapshots,
+              clock=lambda: clock["t"], progress=progress, label=scene.name)
+    result.final = {k: v[-1] for k, v in result.series.items()}
+    evaluations = rates.calls["forces"]
+    result.counters = {"passes": dict(rates.calls), "allocated": sorted(rates.allocated),
+                       "particle_updates": evaluations * model.n,
+                       "particle_updates_per_second": evaluations * model.n / max(result.wall_seconds, 1e-12)}
+    result.state = clock["y"]
+    result.write()
+    return result
+
+
+def table(result) -> list[dict]:
+    s = result.series
+    rows = []
+    for key in ("total", "kinetic", "internal", "momentum_x", "momentum_y", "angular_momentum", "P_xy",
+                "rho_min", "rho_max", "neighbours"):
+        if key in s:
+            rows.append({"quantity": key, "initial": s[key][0], "final": s[key][-1]})
+    if "total" in s and s["total"][0]:
+        rows.append({"quantity": "relative energy drift", "initial": 0.0,
+                     "final": (s["total"][-1] - s["total"][0]) / abs(s["total"][0])})
+    rows.append({"quantity": "particle-updates per second", "initial": "",
+                 "final": result.counters.get("particle_updates_per_second", float("nan"))})
+    return rows
