@@ -1,0 +1,151 @@
+"""`spamcv reproduce fig9.1 | fig9.7`: the finite-element tension test (book 9.2) and penetration (book 9.10)."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.report import book_entry, write_csv
+from spam.result.provenance import REPO
+from spam.scene import load_scene
+
+SCENES = REPO / "data" / "scenes"
+REFERENCE = json.loads((REPO / "data" / "reference" / "book-9.fe-solids.json").read_text())
+
+
+def _run(scene_name: str, out_dir: Path, overrides: list[str]):
+    from continuum.fe import solver
+
+    scene = load_scene(SCENES / scene_name, overrides)
+    return solver.run(scene, out_dir=out_dir, progress=False)
+
+
+def _plot(path, curves, xlabel, ylabel, title, hline=None):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for x, y, label in curves:
+        ax.plot(x, y, label=label)
+    if hline is not None:
+        ax.axhline(hline[0], color="k", ls=":", lw=1, label=hline[1])
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _copy_renders(result, out_dir: Path, prefix: str):
+    for snap in result.snapshots:
+        png = snap.get("png")
+        if png:
+            shutil.copy(result.out_dir / png, out_dir / f"{prefix}_t{snap['time']:.0f}.png")
+
+
+def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
+    """Tapered bar pulled to strain 0.10: stress-strain at the centre, neck width, yield onset, void formation."""
+    # snapshots = 3 puts renders at overall strains 0.025, 0.05, 0.075 (and 0.10 at the end), as in Fig. 9.1
+    overrides = ["output.snapshots=3", "output.render=true"]
+    if quick:  # ten times faster pull (still ~100 sound traversals) on a 48 x 12 mesh
+        overrides += ["resolution.nx=48", "resolution.ny=12", "time.t_end=6400.0", "boundaries.end_speed=7.5e-4",
+                      "boundaries.ramp_time=64.0"]
+    result = _run("book-9.2-fe-tension.toml", out_dir / "run", overrides)
+    s = {k: result.array(k) for k in ("time", "strain", "centre_stress", "engineering_stress", "neck_width",
+                                      "eroded_mass", "plastic_strain_max", "energy_error")}
+    rows = [dict(zip(s, values)) for values in zip(*s.values())]
+    write_csv(out_dir / "fig9.1_stress_strain.csv", rows)
+    Y = REFERENCE["yield_strength"]["value"]
+    _plot(out_dir / "fig9.1_stress_strain.png",
+          [(s["strain"], s["centre_stress"], "centre section mean sigma_xx"),
+           (s["strain"], s["engineering_stress"], "end force / initial centre width")],
+          "overall strain dL/L", "stress", "Fig. 9.1 tension test (FE, plane strain)", (Y, "Y = 0.025 (book)"))
+    _plot(out_dir / "fig9.1_neck_width.png", [(s["strain"], s["neck_width"], "centre width")],
+          "overall strain dL/L", "width at x = 0", "Fig. 9.1 neck width")
+    _copy_renders(result, out_dir, "fig9.1_plastic_strain")
+    onset = float(s["strain"][np.argmax(s["plastic_strain_max"] > 1e-4)])
+    elastic = s["strain"] < 0.5 * REFERENCE["yield_onset_strain"]["value"]
+    slope = float(np.polyfit(s["strain"][elastic], s["engineering_stress"][elastic], 1)[0])
+    plateau = (s["strain"] > 0.015) & (s["strain"] < 0.03)
+    flow = float(np.mean(s["engineering_stress"][plateau]))
+    voided = s["eroded_mass"] > 0
+    void_strain = float(s["strain"][np.argmax(voided)]) if voided.any() else math.nan
+    return [
+        book_entry("yield onset strain", REFERENCE["yield_onset_strain"]["value"], onset,
+                   "first plastic element (centre of the taper)"),
+        book_entry("small-strain slope", REFERENCE["young_modulus_3d"]["value"], slope,
+                   "plane-strain uniaxial slope is 4 eta (lambda+eta)/(lambda+2 eta) = 8/3; the book's 2.5 is E_3D"),
+        book_entry("flow stress (engineering, strain 0.015-0.03)", Y, flow),
+        book_entry("strain at first void (erosion)", math.nan, void_strain,
+                   "book: void near the centre between dL/L = 0.075 and 0.10 (snapshots only)"),
+        book_entry("final overall strain", REFERENCE["tension_final_strain"]["value"], float(s["strain"][-1])),
+        book_entry("energy balance error (relative)", math.nan, result.final["energy_error_relative"]),
+    ]
+
+
+def penetration(out_dir: Path, speed: float, quick: bool, extra=(), snapshots: int = 2, render: bool = True):
+    """One penetration run at ball speed `speed`; the result object."""
+    overrides = [f"projectile.velocity=[0.0, {-speed}]", "time.t_end=200.0", f"output.snapshots={snapshots}",
+                 f"output.render={'true' if render else 'false'}", *extra]
+    if quick:
+        overrides += ["resolution.nx=120", "resolution.ny=12"]
+    return _run("book-9.10-fe-penetration.toml", out_dir, overrides)
+
+
+def perforation_threshold(out_dir: Path, quick: bool, low=0.25, high=0.5, tolerance=0.01):
+    """Bisection on the ball speed between a dent (low) and a perforation (high), to `tolerance`."""
+    history = []
+    while high - low > tolerance:
+        mid = 0.5 * (low + high)
+        r = penetration(out_dir / f"bisect_{mid:.5f}", mid, quick, snapshots=0, render=False)
+        perforated = bool(r.final["perforated"])
+        history.append({"speed": mid, "perforated": perforated, "residual_velocity": r.final["residual_velocity"]})
+        low, high = (low, mid) if perforated else (mid, high)
+    return 0.5 * (low + high), high - low, history
+
+
+def figure_9_7(out_dir: Path, quick: bool) -> list[dict]:
+    """Rigid ball on a plate at speeds 0.25 (dent) and 0.5 (perforation): velocity history, residual velocity,
+    deflection, eroded mass; failure plastic strain 1.0 (and 2.0 at 0.5); perforation threshold by bisection."""
+    ref = REFERENCE["ball_speeds"]
+    runs = {
+        "v0.25_eps1": penetration(out_dir / "v0.25_eps1", ref["dent"], quick),
+        "v0.50_eps1": penetration(out_dir / "v0.50_eps1", ref["perforation"], quick),
+        "v0.50_eps2": penetration(out_dir / "v0.50_eps2", ref["perforation"], quick,
+                                  extra=["effects.failure.plastic_strain=2.0"]),
+    }
+    rows = []
+    for name, r in runs.items():
+        for t, vy, d, m in zip(r.array("time"), r.array("ball_vy"), r.array("deflection"), r.array("eroded_mass")):
+            rows.append({"run": name, "time": t, "ball_vy": vy, "deflection": d, "eroded_mass": m})
+        _copy_renders(r, out_dir, f"fig9.7_{name}")
+    write_csv(out_dir / "fig9.7_ball_velocity.csv", rows)
+    _plot(out_dir / "fig9.7_ball_velocity.png", [(r.array("time"), -r.array("ball_vy"), n) for n, r in runs.items()],
+          "time", "ball speed", "Fig. 9.7 ball velocity history (FE)")
+    dent, hole = runs["v0.25_eps1"].final, runs["v0.50_eps1"].final
+    entries = [
+        book_entry("v = 0.25 perforates (0/1)", 0.0, dent["perforated"]),
+        book_entry("v = 0.50 perforates (0/1)", 1.0, hole["perforated"]),
+        book_entry("v = 0.50 residual velocity", math.nan, hole["residual_velocity"]),
+        book_entry("v = 0.50, plastic strain 2.0: residual velocity", math.nan,
+                   runs["v0.50_eps2"].final["residual_velocity"]),
+        book_entry("v = 0.25 maximum plate deflection", math.nan, dent["max_deflection"]),
+        book_entry("v = 0.25 eroded mass", math.nan, dent["eroded_mass"]),
+        book_entry("v = 0.50 eroded mass", math.nan, hole["eroded_mass"]),
+        book_entry("energy balance error, worst run (relative)", math.nan,
+                   max(r.final["energy_error_relative"] for r in runs.values())),
+    ]
+    if not quick:
+        threshold, tol, history = perforation_threshold(out_dir / "bisection", quick)
+        write_csv(out_dir / "fig9.7_bisection.csv", history)
+        entries.append(book_entry(f"perforation threshold speed (+- {tol / 2:.4f})", math.nan, threshold,
+                                  "book: between 0.25 and 0.5"))
+    return entries
