@@ -158,7 +158,7 @@ class Rates:
             self.allocated.add("stress")
         else:
             s_tensor = EMPTY3
-            s_iso = -P_force * inv_rho2
+            s_iso = -P_force / (rho_all * rho_all)  # division keeps P = rho^2/2 exactly -1/2 (book 3.11)
         if "heat_conduction" in self.has:
             gT = self._extend("temperature_gradient", grad_T)
             kappa = m.kappa if m.kappa > 0 else m.D_T * m.cv * rho_all
