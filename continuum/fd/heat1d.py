@@ -53,7 +53,7 @@ def fundamental(n: int) -> np.ndarray:
     return np.sin(2.0 * np.pi * nodes(n) / LENGTH)
 
 
-def is_stable(n: int, form: str, dt: float, steps: int = 4000, seed: float = 1e-10) -> bool:
+def is_stable(n: int, form: str, dt: float, steps: int = 1500, seed: float = 1e-2) -> bool:
     """Does the sine (plus a `seed` of every other mode) decay for `steps` steps? False once it grows."""
     rng = np.random.default_rng(12345)
     T0 = fundamental(n) + seed * rng.standard_normal(n)
