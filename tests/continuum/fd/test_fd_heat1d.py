@@ -29,7 +29,9 @@ def test_decay_time_error_scales_as_dx_squared_and_at_nodes_is_four_times_worse(
     between = np.array([heat1d.decay_time(n) - tau for n in (10, 20, 40)])
     at_nodes = np.array([heat1d.decay_time(n, "at_nodes") - tau for n in (10, 20, 40)])
     assert np.all(np.abs(np.log2(between[:-1] / between[1:]) - 2.0) < 0.05)  # measured 2.021, 2.005
-    assert np.all(np.abs(at_nodes / between - 4.0) < 0.1)
+    # the flux-at-nodes stencil is the flux-between stencil on a mesh twice as coarse: 4x the error as dx -> 0
+    assert at_nodes[1:] == pytest.approx(between[:-1], rel=1e-6)
+    assert np.all(np.diff(np.abs(at_nodes / between - 4.0)) < 0) and abs(at_nodes[-1] / between[-1] - 4.0) < 0.02
     assert heat1d.decay_time(10) == pytest.approx(1.0 / (2.0 * (1.0 - np.cos(2.0 * np.pi / 10))), rel=1e-6)
 
 
