@@ -127,6 +127,7 @@ class Body:
         self.time, self.steps = 0.0, 0
         self.totals = dict.fromkeys(("plastic", "viscous", "hourglass", "eroded", "external_work"), 0.0)
         self.eroded_mass = 0.0
+        self.first_erosion = None  # (time, x, y) of the first eroded element: where and when a void forms
         self.end_force = 0.0  # mean of the axial reaction forces pulling the two ends
         self.penalty = 0.0
         self._update(0.0)  # stresses are zero: initial forces and diagnostics
@@ -159,6 +160,9 @@ class Body:
         self.totals["hourglass"] += d[:, forces.D_HOURGLASS].sum()
         newly = d[:, forces.D_ERODED] > 0
         if newly.any():
+            if self.first_erosion is None:
+                e = int(np.flatnonzero(newly)[0])
+                self.first_erosion = (self.time, *self.x[self.t_conn[e]].mean(axis=0))
             self.totals["eroded"] += d[newly, forces.D_ERODED].sum()
             self.eroded_mass += self.mass_e[newly].sum()
 

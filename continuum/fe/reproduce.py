@@ -86,6 +86,9 @@ def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
         book_entry("flow stress (engineering, strain 0.015-0.03)", Y, flow),
         book_entry("strain at first void (erosion)", math.nan, void_strain,
                    "book: void near the centre between dL/L = 0.075 and 0.10 (snapshots only)"),
+        book_entry("first void: distance from the bar centre", 0.0,
+                   math.hypot(result.final.get("first_void_x", math.nan), result.final.get("first_void_y", math.nan)),
+                   "book: near the centre"),
         book_entry("final overall strain", REFERENCE["tension_final_strain"]["value"], float(s["strain"][-1])),
         book_entry("energy balance error (relative)", math.nan, result.final["energy_error_relative"]),
     ]

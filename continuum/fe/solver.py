@@ -268,6 +268,8 @@ def run(scene, out_dir=None, progress=True) -> Result:
     result.final = {k: v[-1] for k, v in result.series.items() if k != "step"}
     scale = max(np.max(np.abs(result.array("external_work"))), body.energy0, 1e-300)
     result.final["energy_error_relative"] = float(np.max(np.abs(result.array("energy_error"))) / scale)
+    if body.first_erosion is not None:
+        result.final.update(dict(zip(("first_void_time", "first_void_x", "first_void_y"), body.first_erosion)))
     result.counters = {"element_updates": int(body.steps * len(body.t_conn)), "steps": body.steps}
     if body.projectile is not None:
         perforated = _perforated(body)
@@ -288,5 +290,5 @@ def _perforated(body) -> bool:
 
 def table(result) -> list[dict]:
     keys = ["time", "strain", "centre_stress", "neck_width", "ball_vy", "residual_velocity", "perforated",
-            "max_deflection", "eroded_mass", "plastic_strain_max", "energy_error_relative"]
+            "max_deflection", "eroded_mass", "first_void_time", "first_void_x", "first_void_y", "plastic_strain_max", "energy_error_relative"]
     return [{"quantity": k, "value": result.final[k]} for k in keys if k in result.final]
