@@ -59,27 +59,69 @@ def sweep(scene_path, levels=((40, 20), (80, 40), (160, 80), (320, 160)), overri
     return rows
 
 
-def richardson(h: np.ndarray, q: np.ndarray) -> dict:
-    """Observed order p from the three finest levels (ratio 2), extrapolated limit q_inf = q_1 + (q_1 - q_2)/(2^p - 1),
-    and an uncertainty: the spread of q_inf between the finest triple and the order-2 extrapolation of the finest pair.
+def richardson(h, q) -> dict:
+    """Observed order and Richardson limit from refinements by 2 (finest first after sorting).
+
+    order p = log2((q_3 - q_2)/(q_2 - q_1)) from the three finest levels, limit q_inf = q_1 + (q_1 - q_2)/(2^p - 1).
+    With four levels the same from the three coarsest gives a second estimate; the uncertainties are the differences
+    between the two estimates (else the size of the Richardson correction).
     """
     h, q = np.asarray(h, float), np.asarray(q, float)
     order = np.argsort(h)
     h, q = h[order], q[order]
-    out = {"levels": len(h)}
-    if len(h) >= 3:
-        d1, d2 = q[1] - q[0], q[2] - q[1]
-        p = np.log(abs(d2 / d1)) / np.log(h[1] / h[0]) if d1 != 0 and d2 / d1 > 0 else float("nan")
-        out["order"] = float(p)
-        if len(h) >= 4:
-            d3 = q[3] - q[2]
-            p2 = np.log(abs(d3 / d2)) / np.log(h[2] / h[1]) if d2 != 0 and d3 / d2 > 0 else float("nan")
-            out["order_coarser_triple"] = float(p2)
-        r = h[1] / h[0]
+
+    def triple(a, b, c):
+        d1, d2 = b - a, c - b
+        p = float(np.log2(d2 / d1)) if d1 != 0 and d2 / d1 > 0 else float("nan")
         pe = p if np.isfinite(p) and p > 0.5 else 2.0
-        q_inf = q[0] + (q[0] - q[1]) / (r ** pe - 1.0)
-        q_inf2 = q[0] + (q[0] - q[1]) / (r ** 2 - 1.0)
-        out.update({"extrapolated": float(q_inf), "uncertainty": float(abs(q_inf - q_inf2) + abs(q_inf - q[0]) * 0.1)})
-    elif len(h) == 2:
-        out["extrapolated"] = float(q[0] + (q[0] - q[1]) / ((h[1] / h[0]) ** 2 - 1.0))
+        return p, float(a + (a - b) / (2.0 ** pe - 1.0))
+
+    if len(h) < 3:
+        raise ValueError("Richardson extrapolation needs at least three levels")
+    p, q_inf = triple(q[0], q[1], q[2])
+    out = {"levels": int(len(h)), "order": p, "extrapolated": q_inf, "finest": float(q[0])}
+    if len(h) >= 4:
+        p2, q_inf2 = triple(q[1], q[2], q[3])
+        out.update({"order_uncertainty": abs(p - p2), "uncertainty": abs(q_inf - q_inf2),
+                    "order_coarser_triple": p2})
+    else:
+        out.update({"order_uncertainty": float("nan"), "uncertainty": abs(q_inf - q[0])})
     return out
+
+
+def converged_entry(rows: list[dict], command: str) -> dict:
+    """The reference entry for one side-wall case: per-level rows and the extrapolations of each quantity."""
+    h = [r["dx"] for r in rows]
+    return {"command": command, "levels": rows,
+            **{q: richardson(h, [r[q] for r in rows]) for q in (*QUANTITIES, "energy_budget_relative")}}
+
+
+def main(argv=None) -> int:
+    """python -m continuum.fd.convergence CASE ... --out data/reference/book-2.12-fd-converged.json"""
+    import argparse
+    import json
+    import sys
+    from pathlib import Path
+
+    ap = argparse.ArgumentParser(description=main.__doc__)
+    ap.add_argument("cases", nargs="+", choices=["periodic", "rigid-insulated", "rigid-conducting"])
+    ap.add_argument("--levels", default="40x20,80x40,160x80,320x160")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    levels = [tuple(int(n) for n in lv.split("x")) for lv in args.levels.split(",")]
+    root = Path(__file__).resolve().parents[2]
+    out = Path(args.out)
+    data = json.loads(out.read_text()) if out.is_file() else {
+        "source": "ours: continuum.fd (book 2.12 scheme), fixed 80 x 40 box refined; time.safety = 1.0", "cases": {}}
+    command = "python -m continuum.fd.convergence " + " ".join(sys.argv[1:] if argv is None else argv)
+    for case in args.cases:
+        rows = sweep(root / "data" / "scenes" / f"book-2.12-rayleigh-benard-{case}.toml", levels,
+                     overrides=["time.safety=1.0"])
+        data["cases"][case] = converged_entry(rows, command)
+        out.write_text(json.dumps(data, indent=1))
+        print(json.dumps({case: {q: data["cases"][case][q] for q in QUANTITIES}}, indent=1), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

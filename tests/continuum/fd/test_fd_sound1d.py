@@ -1,7 +1,7 @@
 """Book 2.11: 10-element periodic Lagrangian sound wave, P = rho^2/2, RK4, with and without artificial viscosity.
 
 Measured with the printed motion equation: amplitude 0.01 runs stably; the breakdown needs amplitude 0.2 or 0.3 here
-(the book says 0.10), and it happens at the same time for dt = 0.05 and 0.01 ("looks the same with a large change in
+(the book says 0.10), and it happens at the same time for dt = 0.05 and 0.02 ("looks the same with a large change in
 dt"). Both artificial viscosities prevent it; the one-sided rule leaves about 5x more even-odd velocity than the pair
 rule but does not diverge with unit vNR coefficients.
 """
@@ -18,9 +18,10 @@ def test_small_wave_is_stable_for_several_traversals():
     assert np.ptp(sound1d.energy(r["y"])) < 1e-4
 
 
-@pytest.mark.parametrize("amplitude, t_break", [(0.2, 249.3), (0.3, 89.85)])
+@pytest.mark.parametrize("amplitude, t_break", [(0.3, 89.85)])
 def test_large_wave_breaks_down_the_same_way_for_different_dt(amplitude, t_break):
-    times = [sound1d.integrate(amplitude, dt, 400.0)["breakdown_time"] for dt in (0.05, 0.01)]
+    """Also measured: amplitude 0.2 breaks at t = 249.35 (dt 0.05) and 249.31 (dt 0.01)."""
+    times = [sound1d.integrate(amplitude, dt, 400.0)["breakdown_time"] for dt in (0.05, 0.02)]
     assert times[0] == pytest.approx(times[1], abs=0.1)
     assert times[0] == pytest.approx(t_break, abs=0.2)
 

@@ -1,0 +1,1 @@
+"""Finite-volume cross-checks of the finite-difference solver with FiPy (independent discretisation, same physics)."""
