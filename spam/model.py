@@ -72,6 +72,8 @@ def boundaries_from_scene(scene) -> Boundaries:
             continue
         for side, pos in (("lower", lower[a]), ("upper", upper[a])):
             spec = getattr(b, f"{AXES[a]}_{side}")
+            if spec.open:
+                continue
             walls.append(Wall(axis=a, position=float(pos), velocity=spec.velocity,
                               wall_velocity=tuple(spec.wall_velocity), temperature=spec.temperature, T=spec.T))
     return Boundaries(kinds=kinds, lower=lower, upper=upper, walls=tuple(walls), shear_rate=b.shear_rate)

@@ -14,6 +14,9 @@ import numpy as np
 from spam.kernels import kernel
 from spam.neighbours import separation
 
+#: particles per parallel work item: scratch vectors are allocated once per chunk, not once per particle
+CHUNK = 64
+
 
 @numba.njit(cache=True, parallel=True)
 def density(x, mass, nb, count, kind, norm, h, periodic, length, rho):
@@ -110,85 +113,87 @@ def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h,
     want_virial = virial.size > 0
     n_real = n
     sig2 = core_sigma * core_sigma
-    for i in numba.prange(n):
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
         dx = np.empty(dim)
         grad = np.empty(dim)
         pair = np.empty(dim)
-        a_i = np.zeros(dim)
-        if want_virial:
-            virial[i, :, :] = 0.0
-        edot = 0.0
-        ecore = 0.0
-        emirror = 0.0
-        for k in range(count[i]):
-            j = nb[i, k]
-            r2 = 0.0
-            for a in range(dim):
-                dx[a] = separation(x, i, j, a, periodic, length)
-                r2 += dx[a] * dx[a]
-            r = np.sqrt(r2)
-            w, dw_r, _ = kernel(kind, norm, h, r)
-            for a in range(dim):
-                grad[a] = dw_r * dx[a]
-            # velocity difference v_j - v_i (stream velocity added in a sheared box)
-            s_pair = 0.0
-            if iso:
-                s_pair = s_iso[i] + s_iso[j]
-            if pair_av:
-                vr = 0.0
+        a_i = np.empty(dim)
+        for i in range(chunk * CHUNK, min(n, (chunk + 1) * CHUNK)):
+            a_i[:] = 0.0
+            if want_virial:
+                virial[i, :, :] = 0.0
+            edot = 0.0
+            ecore = 0.0
+            emirror = 0.0
+            for k in range(count[i]):
+                j = nb[i, k]
+                r2 = 0.0
                 for a in range(dim):
-                    dva = v[i, a] - v[j, a]
-                    if a == 0 and dim > 1:
-                        dva += shear_rate * dx[1]
-                    vr += dva * dx[a]
-                if vr < 0.0:
-                    m_ij = 0.5 * (mass[i] + mass[j])
-                    rho_ij = 0.5 * (rho[i] + rho[j])
-                    c_ij = 0.5 * (sound[i] + sound[j])
-                    u = vr * dw_r
-                    dP = av_linear * m_ij * h * c_ij * u + av_quadratic * m_ij * m_ij * h * h / rho_ij * u * u
-                    s_pair -= 2.0 * dP / (rho_ij * rho_ij)
-            for a in range(dim):
-                t = s_pair * grad[a]
-                if tensor:
-                    for b in range(dim):
-                        t += (s_tensor[i, a, b] + s_tensor[j, a, b]) * grad[b]
-                pair[a] = mass[j] * t
-            if energy:
-                work = 0.0
+                    dx[a] = separation(x, i, j, a, periodic, length)
+                    r2 += dx[a] * dx[a]
+                r = np.sqrt(r2)
+                w, dw_r, _ = kernel(kind, norm, h, r)
                 for a in range(dim):
-                    dva = v[j, a] - v[i, a]
-                    if a == 0 and dim > 1:
-                        dva -= shear_rate * dx[1]
+                    grad[a] = dw_r * dx[a]
+                # velocity difference v_j - v_i (stream velocity added in a sheared box)
+                s_pair = 0.0
+                if iso:
+                    s_pair = s_iso[i] + s_iso[j]
+                if pair_av:
+                    vr = 0.0
+                    for a in range(dim):
+                        dva = v[i, a] - v[j, a]
+                        if a == 0 and dim > 1:
+                            dva += shear_rate * dx[1]
+                        vr += dva * dx[a]
+                    if vr < 0.0:
+                        m_ij = 0.5 * (mass[i] + mass[j])
+                        rho_ij = 0.5 * (rho[i] + rho[j])
+                        c_ij = 0.5 * (sound[i] + sound[j])
+                        u = vr * dw_r
+                        dP = av_linear * m_ij * h * c_ij * u + av_quadratic * m_ij * m_ij * h * h / rho_ij * u * u
+                        s_pair -= 2.0 * dP / (rho_ij * rho_ij)
+                for a in range(dim):
+                    t = s_pair * grad[a]
                     if tensor:
                         for b in range(dim):
-                            work += (s_tensor[i, a, b] + s_tensor[j, a, b]) * dva * grad[b]
-                    work += s_pair * dva * grad[a]
-                edot += 0.5 * mass[j] * work
-                if heat:
+                            t += (s_tensor[i, a, b] + s_tensor[j, a, b]) * grad[b]
+                    pair[a] = mass[j] * t
+                if energy:
+                    work = 0.0
                     for a in range(dim):
-                        edot -= mass[j] * (q[i, a] + q[j, a]) * grad[a]
-            if core and r2 < sig2:
-                u = 1.0 - r2 / sig2
-                f = 8.0 * core_eps / sig2 * u * u * u / mass[i]
+                        dva = v[j, a] - v[i, a]
+                        if a == 0 and dim > 1:
+                            dva -= shear_rate * dx[1]
+                        if tensor:
+                            for b in range(dim):
+                                work += (s_tensor[i, a, b] + s_tensor[j, a, b]) * dva * grad[b]
+                        work += s_pair * dva * grad[a]
+                    edot += 0.5 * mass[j] * work
+                    if heat:
+                        for a in range(dim):
+                            edot -= mass[j] * (q[i, a] + q[j, a]) * grad[a]
+                if core and r2 < sig2:
+                    u = 1.0 - r2 / sig2
+                    f = 8.0 * core_eps / sig2 * u * u * u / mass[i]
+                    for a in range(dim):
+                        pair[a] += f * dx[a]
+                    if want_core_energy:
+                        half = 0.5 * core_eps * u * u * u * u
+                        if j >= n_real and is_ghost_mirror[j - n_real]:
+                            emirror += half
+                        else:
+                            ecore += half
                 for a in range(dim):
-                    pair[a] += f * dx[a]
-                if want_core_energy:
-                    half = 0.5 * core_eps * u * u * u * u
-                    if j >= n_real and is_ghost_mirror[j - n_real]:
-                        emirror += half
-                    else:
-                        ecore += half
+                    a_i[a] += pair[a]
+                if want_virial:
+                    for a in range(dim):
+                        for b in range(dim):
+                            virial[i, a, b] += 0.5 * mass[i] * dx[a] * pair[b]
             for a in range(dim):
-                a_i[a] += pair[a]
-            if want_virial:
-                for a in range(dim):
-                    for b in range(dim):
-                        virial[i, a, b] += 0.5 * mass[i] * dx[a] * pair[b]
-        for a in range(dim):
-            acc[i, a] = a_i[a]
-        if energy:
-            e_dot[i] = edot
-        if want_core_energy:
-            core_energy[i] = ecore
-            mirror_energy[i] = emirror
+                acc[i, a] = a_i[a]
+            if energy:
+                e_dot[i] = edot
+            if want_core_energy:
+                core_energy[i] = ecore
+                mirror_energy[i] = emirror

@@ -18,6 +18,7 @@ from spam.result import Result, run_steps
 from spam.scene.schema import Key, SceneError, Table, non_negative, positive
 
 _WALL = {
+    "open": Key(bool, False, "no images on this side of a mirror axis (a free surface, e.g. an atmosphere's top)"),
     "velocity": Key(str, "free_slip", "image velocity rule", choices=VELOCITY_RULES),
     "wall_velocity": Key(list, [], "velocity U of the wall (no_slip/dynamic/static rules)", item=float),
     "temperature": Key(str, "insulated", "image temperature rule", choices=TEMPERATURE_RULES),
@@ -248,7 +249,9 @@ def check(scene):
     for a in range(dim):
         if kinds[a] == "open":
             continue
-        outside = (x[:, a] < lower[a]) | (x[:, a] > upper[a])
+        lo_open = getattr(b, f"{AXES[a]}_lower").open and kinds[a] == "mirror"
+        hi_open = getattr(b, f"{AXES[a]}_upper").open and kinds[a] == "mirror"
+        outside = ((x[:, a] < lower[a]) & ~lo_open) | ((x[:, a] > upper[a]) & ~hi_open)
         if outside.any():
             i = int(np.flatnonzero(outside)[0])
             raise SceneError(f"initial state: particle {i} at {AXES[a]} = {x[i, a]!r} lies outside the domain "

@@ -1,0 +1,101 @@
+"""The book's worked examples, run from their scene files in data/scenes/ [book 1.9, 3.14, 3.15, 5.6, 5.9].
+
+Full book-parameter runs that take minutes are marked slow (`make test-slow`); each has a CI variant that
+changes only what the test states (fewer steps or a shorter relaxation time), never the physics compared.
+"""
+
+import numpy as np
+import pytest
+
+from spam import md, solver
+from spam.kernels import Kernel
+from spam.profiles import density_profile
+from spam.scene import load_scene
+from tests.conftest import SCENES
+
+
+def run(name, *overrides, module=solver):
+    return module.run(load_scene(SCENES / name, overrides), progress=False)
+
+
+# ---- 1.9 -------------------------------------------------------------------------------------------------
+
+def test_1_9_sixteen_particle_md_energy(book):
+    """E = 16 (KE = 16, PE = 0 on the unit lattice); RK4 with dt = 0.002 keeps five digits at t = 12."""
+    ref = book["molecular_dynamics_1_9"]
+    r = run("book-1.9-molecular-dynamics.toml", module=md)
+    E = np.array(r.series["total"])
+    assert r.series["kinetic"][0] == pytest.approx(16.0, rel=1e-14)
+    assert r.series["internal"][0] == 0.0
+    assert r.series["time"][-1] == pytest.approx(12.0)
+    assert np.abs(E - ref["total_energy"]).max() < 0.5 * 10.0 ** (1 - ref["digits_at_t12_rk4_dt0002"]) * 16 / 10
+    assert min(r.series["kinetic"]) < 12.0  # the particles do collide: energy moves into the potential
+
+
+# ---- 5.6 -------------------------------------------------------------------------------------------------
+
+def _dynamical_matrix(scene, delta=1e-4):
+    y, model, rates = solver.initial_state(scene)
+    y[:, 1] = 0.0
+    n = y.shape[0]
+    D = np.empty((n, n))
+    for j in range(n):
+        plus, minus = y.copy(), y.copy()
+        plus[j, 0] += delta
+        minus[j, 0] -= delta
+        D[:, j] = -(rates(plus, 0.0)[:, 1] - rates(minus, 0.0)[:, 1]) / (2 * delta)
+    return D
+
+
+def test_5_6_chain_force_constants_and_dispersion(book):
+    """d2Phi/dx_i^2 = 225/512, nearest neighbours 0, second neighbours -225/1024: omega = (15/16)|sin k|."""
+    D = _dynamical_matrix(load_scene(SCENES / "book-5.6-eam-chain.toml"))
+    n = D.shape[0]
+    assert D[5, 5] == pytest.approx(225 / 512, abs=1e-7)
+    assert abs(D[5, 4]) < 1e-7 and abs(D[5, 6]) < 1e-7
+    assert D[5, 3] == pytest.approx(-225 / 1024, abs=1e-7)
+    omega2 = np.sort(np.linalg.eigvalsh(0.5 * (D + D.T)))
+    k = 2 * np.pi * np.arange(n) / n
+    expected = np.sort((book["chain_5_6"]["amplitude"] * np.sin(k)) ** 2)
+    assert np.allclose(omega2, expected, atol=1e-7)
+
+
+def test_5_6_chain_is_dynamically_stable():
+    r = run("book-5.6-eam-chain.toml", "time.t_end=100.0")
+    E = np.array(r.series["total"])
+    assert np.abs(E - E[0]).max() < 1e-9 * abs(E[0]) + 1e-12
+    assert max(r.series["kinetic"]) < 1e-4  # small oscillations stay small
+
+
+# ---- 5.9 -------------------------------------------------------------------------------------------------
+
+def _energy_per_particle(r):
+    """(comoving kinetic energy + sum_{i<j} w_ij)/N, the book's Fig. 5.9 energy (no self term; SPEC A.14.2)."""
+    n = r.resolution["N"]
+    w0 = Kernel("lucy", 2, 3.0).w0
+    return (np.array(r.series["kinetic"]) + np.array(r.series["internal"]) - n * w0 / 2) / n
+
+
+def test_5_9_shear_flow_initial_stress():
+    """Starting at 0.5 per particle, the shear stress -P_xy settles near the book's 0.025 (eta = 0.5).
+    The instantaneous stress of 2304 particles fluctuates by about 0.005 (observed), hence [0.015, 0.035]."""
+    r = run("book-5.9-periodic-shear-flow.toml", "time.t_end=30.0", "output.every=10")
+    e = _energy_per_particle(r)
+    t, pxy = np.array(r.series["time"]), np.array(r.series["P_xy"])
+    assert e[0] == pytest.approx(0.5, abs=0.01)
+    window = (t >= 10.0) & (t <= 30.0)
+    assert 0.015 < -pxy[window].mean() < 0.035
+    # the work of the shear heats the gas: dE/dt = -eps_dot V P_xy (book 5.9)
+    heating = np.trapezoid(-0.05 * 48 * 48 * pxy, t)
+    assert e[-1] * 2304 - e[0] * 2304 == pytest.approx(heating, rel=0.05)
+
+
+@pytest.mark.slow
+def test_5_9_shear_flow_to_unit_energy():
+    """When the energy per particle reaches 1.0 the shear stress is near 0.25 (eta = 5) [Fig. 5.9]."""
+    r = run("book-5.9-periodic-shear-flow.toml", "time.t_end=140.0", "output.every=10")
+    e = _energy_per_particle(r)
+    pxy = np.array(r.series["P_xy"])
+    window = (e > 0.9) & (e < 1.1)
+    assert window.any()
+    assert -pxy[window].mean() == pytest.approx(0.25, rel=0.25)
