@@ -67,7 +67,7 @@ def fd_rate(D: float, nx: int, ny: int) -> float:
     return _rate_from(t_end, x, y, model.split(state)[3])
 
 
-def fipy_rate(D: float, nx: int, ny: int, steps: int = 50) -> float:
+def fipy_rate(D: float, nx: int, ny: int, steps: int = 100) -> float:
     """Measured decay rate with FiPy (Crank-Nicolson) to t = 1/lambda."""
     from fipy import CellVariable, DiffusionTerm, ExplicitDiffusionTerm, PeriodicGrid2DLeftRight, TransientTerm
 

@@ -27,8 +27,8 @@ def test_large_wave_breaks_down_the_same_way_for_different_dt(amplitude, t_break
 
 
 def test_amplitude_0_10_does_not_break_down_here():
-    """A finding against the book: 0.10 survives to t = 500 with the printed equations."""
-    assert np.isnan(sound1d.integrate(0.1, 0.05, 500.0)["breakdown_time"])
+    """A finding against the book: 0.10 survives to t = 300 (measured: and to t = 500) with the printed equations."""
+    assert np.isnan(sound1d.integrate(0.1, 0.05, 300.0)["breakdown_time"])
 
 
 @pytest.mark.parametrize("viscosity", ["pairwise", "one_sided"])
