@@ -200,9 +200,8 @@ def _hourglass(xe, ve, grad, C, fe_e, diag, e, dt):
     for i in range(4):
         hx += h[i] * xe[i, 0]
         hy += h[i] * xe[i, 1]
-    gamma = np.empty(4)
-    for i in range(4):
-        gamma[i] = 0.25 * (h[i] - hx * grad[i, 0] - hy * grad[i, 1])
+    gamma = (0.25 * (h[0] - hx * grad[0, 0] - hy * grad[0, 1]), 0.25 * (h[1] - hx * grad[1, 0] - hy * grad[1, 1]),
+             0.25 * (h[2] - hx * grad[2, 0] - hy * grad[2, 1]), 0.25 * (h[3] - hx * grad[3, 0] - hy * grad[3, 1]))
     qx = 0.0
     qy = 0.0
     for i in range(4):
