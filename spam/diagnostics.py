@@ -54,10 +54,10 @@ def health(fields: dict) -> str | None:
     bad = ~(np.isfinite(rho) & (rho > 0))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        return f"density {rho[i]!r} at particle {i} (position {fields['x'][i].tolist()})"
+        return f"density {float(rho[i]):.6g} at particle {i} (position {fields['x'][i].tolist()})"
     if "T" in fields:
-        bad = ~np.isfinite(fields["T"])
+        bad = ~(np.isfinite(fields["T"]) & (fields["T"] >= 0))
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            return f"non-finite temperature at particle {i} (position {fields['x'][i].tolist()})"
+            return f"temperature {float(fields['T'][i]):.6g} at particle {i} (position {fields['x'][i].tolist()})"
     return None

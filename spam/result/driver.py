@@ -41,11 +41,15 @@ def run_steps(
     step = 0
     try:
         for step in range(1, n_steps + 1):
-            advance()
+            try:
+                advance()
+                problem = None
+            except SimulationError as exc:  # a solver that detects trouble inside a step
+                problem = str(exc)
             bar.update(1)
             is_obs = step % observe_every == 0 or step == n_steps
-            if is_obs:
-                problem = health()
+            if is_obs or problem:
+                problem = problem or health()
                 if problem:
                     result.status = "blown-up"
                     result.final = {"error": problem, "step": step, "time": clock()}

@@ -1,0 +1,70 @@
+"""The command-line contract: run writes result.json with provenance and fields; bad input exits with a message."""
+
+import json
+
+import numpy as np
+
+from comparisons.cli import main
+from tests.conftest import SCENES
+
+
+def test_run_writes_result_with_provenance(tmp_path, capsys):
+    out = tmp_path / "r"
+    code = main(["run", str(SCENES / "book-1.9-molecular-dynamics.toml"), "--set", "time.t_end=0.2",
+                 "--out", str(out), "--quiet"])
+    assert code == 0
+    r = json.loads((out / "result.json").read_text())
+    assert r["status"] == "finished"
+    prov = r["provenance"]
+    assert prov["scene"]["overrides"] == ["time.t_end=0.2"]
+    assert prov["scene"]["scene"]["scene"]["name"] == "book-1.9-molecular-dynamics"
+    assert prov["threads"] >= 1 and prov["code_version"]
+    assert r["wall_seconds"] > 0
+    assert len(r["series"]["time"]) == len(r["series"]["total"]) >= 2
+    vtu = sorted((out / "fields").glob("*.vtu"))
+    assert len(vtu) == 2
+    import meshio
+
+    mesh = meshio.read(vtu[-1])
+    assert mesh.points.shape == (16, 3) and "velocity" in mesh.point_data
+    state = np.load(out / r["snapshots"][-1]["npz"])
+    assert state["x"].shape == (16, 2)
+    assert "| total |" in capsys.readouterr().out
+
+
+def test_invalid_scene_exits_2_with_the_key(tmp_path, capsys):
+    code = main(["run", str(SCENES / "book-1.9-molecular-dynamics.toml"), "--set", "time.dt=-1",
+                 "--out", str(tmp_path)])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "time.dt" in err and "-1" in err and "> 0" in err
+
+
+def test_blow_up_keeps_the_last_good_state(tmp_path, capsys):
+    """A time step far past the stability limit: the run stops with where and when, and the last good state
+    is on disk."""
+    from tests.spam.scenes import fluid, to_toml
+
+    scene = tmp_path / "unstable.toml"
+    # an ideal gas stepped at dt = 2 (about 3 sound-crossing times of a particle spacing per step):
+    # the energy equation drives some temperature negative within a few steps
+    d = fluid(n=10, eos="ideal_gas", dt=2.0, steps=100, velocity_amplitude=1.0)
+    scene.write_text(to_toml(d))
+    out = tmp_path / "b"
+    code = main(["run", str(scene), "--set", "output.every=1", "--out", str(out), "--quiet"])
+    assert code == 3
+    err = capsys.readouterr().err
+    assert "temperature -" in err and "at particle" in err and "at step" in err and "t = " in err
+    r = json.loads((out / "result.json").read_text())
+    assert r["status"] == "blown-up"
+    assert (out / "fields" / "state_last_good.npz").exists()
+
+
+def test_every_subcommand_has_help(capsys):
+    import pytest
+
+    for cmd in (["--help"], ["run", "--help"], ["bench", "--help"], ["reproduce", "--help"], ["scene", "--help"]):
+        with pytest.raises(SystemExit) as e:
+            main(cmd)
+        assert e.value.code == 0
+    assert "--set" in capsys.readouterr().out
