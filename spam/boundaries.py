@@ -231,6 +231,24 @@ def reflect_walls(x, v, axes, lower, upper):
                 v[p, a] = 0.0
 
 
+@numba.njit(cache=True)
+def bounce_off_mirrors(x, v, axes, positions, lower_side, v_scales, v_shifts, specular):
+    """A particle that crossed a mirror during the step changes place with its image: reflected position, and
+    the normal velocity reversed (free slip) or v -> 2U - v (no-slip walls), which keeps the kinetic energy
+    of a resting wall [book 5.4; SPEC A.14.6]."""
+    for p in range(x.shape[0]):
+        for w in range(axes.size):
+            a = axes[w]
+            crossed = x[p, a] < positions[w] if lower_side[w] else x[p, a] > positions[w]
+            if crossed:
+                x[p, a] = 2.0 * positions[w] - x[p, a]
+                if specular[w]:
+                    v[p, a] = -v[p, a]
+                else:
+                    for b in range(x.shape[1]):
+                        v[p, b] = -v[p, b] + v_shifts[w, b]
+
+
 class Ghosts:
     """The current set of images: positions, twins and value maps; extends per-particle arrays to them."""
 
@@ -247,6 +265,9 @@ class Ghosts:
         self.v_shifts = np.array([m[2] for m in maps]).reshape(len(walls), dim)
         self.T_scales = np.array([m[3] for m in maps], dtype=np.float64)
         self.T_shifts = np.array([m[4] for m in maps], dtype=np.float64)
+        mid = 0.5 * (boundaries.lower + boundaries.upper)
+        self.lower_side = np.array([w.position < mid[w.axis] for w in walls], dtype=np.bool_)
+        self.specular = np.array([w.velocity == "free_slip" for w in walls], dtype=np.bool_)
         self.count = 0
 
     def build(self, x: np.ndarray, t: float) -> np.ndarray:
@@ -272,6 +293,12 @@ class Ghosts:
         self.count = self.twin.size
         self.is_mirror = np.full(self.count, not self.b.sheared)
         return gx
+
+    def bounce(self, x: np.ndarray, v: np.ndarray):
+        """Put particles that crossed a mirror back inside (in place)."""
+        if self.axes.size and not self.b.sheared:
+            bounce_off_mirrors(x, v, self.axes, self.positions, self.lower_side, self.v_scales, self.v_shifts,
+                               self.specular)
 
     # value extension to the images --------------------------------------------------------------
     def scalar(self, values: np.ndarray) -> np.ndarray:

@@ -62,9 +62,14 @@ class Rates:
         return x
 
     def post_step(self, y: np.ndarray, t: float) -> np.ndarray:
-        """After a full step: keep positions in the box and apply the reflecting walls [book 5.2; SPEC A.13.1]."""
+        """After a full step: keep positions in the box, return particles that crossed a mirror, apply the
+        reflecting walls [book 5.2, 5.4; SPEC A.13.1]."""
         D = self.D
         y[:, :D] = self.positions(y, t)
+        if self.ghosts is not None:
+            x, v = y[:, :D].copy(), y[:, D:2 * D].copy()
+            self.ghosts.bounce(x, v)
+            y[:, :D], y[:, D:2 * D] = x, v
         if self.reflecting_axes.size:
             b = self.m.boundaries
             reflect_walls(y[:, :D], y[:, D:2 * D], self.reflecting_axes, b.lower, b.upper)
@@ -81,12 +86,13 @@ class Rates:
         return np.empty(shape)
 
     # -- the right-hand side ------------------------------------------------------------------
-    def evaluate(self, y, t, with_energies=False):
-        """All per-particle fields at state y, time t (dict); the rates are under 'dy'."""
+    def evaluate(self, y, t, with_energies=False, summed_density=False):
+        """All per-particle fields at state y, time t (dict); the rates are under 'dy'.
+        `summed_density` sums the density even when the scene integrates the continuity equation."""
         with threads_for(y.shape[0]):
-            return self._evaluate(y, t, with_energies)
+            return self._evaluate(y, t, with_energies, summed_density)
 
-    def _evaluate(self, y: np.ndarray, t: float, with_energies: bool = False):
+    def _evaluate(self, y: np.ndarray, t: float, with_energies: bool = False, summed_density: bool = False):
         m, D, N = self.m, self.D, y.shape[0]
         x = self.positions(y, t)
         v = np.ascontiguousarray(y[:, D:2 * D])
@@ -101,7 +107,7 @@ class Rates:
         self.calls["neighbours"] += 1
         mass = self._extend("scalar", m.mass)
 
-        if m.continuity:
+        if m.continuity and not summed_density:
             rho = y[:, self.col_rho].copy()
         else:
             rho = np.empty(N)

@@ -176,7 +176,7 @@ def initial_state(scene):
     if rates.col_e >= 0:
         y[:, rates.col_e] = scene.initial.e
     if rates.col_rho >= 0:  # continuity density starts from the summed density
-        y[:, rates.col_rho] = rates.evaluate(y, 0.0)["rho"]
+        y[:, rates.col_rho] = rates.evaluate(y, 0.0, summed_density=True)["rho"]
     return y, model, rates
 
 
@@ -196,7 +196,7 @@ def check(scene):
         kind = getattr(b, AXES[a])
         if kind in ("periodic", "sheared") and res.h > 0.5 * (upper[a] - lower[a]):
             raise SceneError(f"key 'resolution.h' = {res.h!r}: must not exceed half the periodic box along "
-                             f"{AXES[a]}, {0.5 * (upper[a] - lower[a])!r}")
+                             f"{AXES[a]}, {float(0.5 * (upper[a] - lower[a]))!r}")
     for a in range(dim, 3):
         if getattr(b, AXES[a]) != "open":
             raise SceneError(f"key 'boundaries.{AXES[a]}' = {getattr(b, AXES[a])!r}: the scene has {dim} dimensions")
@@ -254,8 +254,8 @@ def check(scene):
         outside = ((x[:, a] < lower[a]) & ~lo_open) | ((x[:, a] > upper[a]) & ~hi_open)
         if outside.any():
             i = int(np.flatnonzero(outside)[0])
-            raise SceneError(f"initial state: particle {i} at {AXES[a]} = {x[i, a]!r} lies outside the domain "
-                             f"[{lower[a]!r}, {upper[a]!r}] (check initial.counts, spacing, origin)")
+            raise SceneError(f"initial state: particle {i} at {AXES[a]} = {float(x[i, a])!r} lies outside the domain "
+                             f"[{float(lower[a])!r}, {float(upper[a])!r}] (check initial.counts, spacing, origin)")
 
 
 # ---- the run ------------------------------------------------------------------------------------

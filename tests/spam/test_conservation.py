@@ -61,3 +61,32 @@ def test_damping_removes_energy_monotonically():
     r = solver.run(scene_from(d), progress=False)
     total = np.array(r.series["total"])
     assert (np.diff(total) < 0).all()
+
+
+@pytest.mark.parametrize("dim,n", [(1, 40), (3, 6)])
+def test_energy_in_one_and_three_dimensions(dim, n):
+    d = fluid(n=n, eos="ideal_gas", dt=0.02, steps=500, effects={"pressure": {}, "viscosity": {"eta": 0.1}})
+    L = float(n) if dim == 3 else float(n)
+    d["domain"] = {"dimension": dim, "lower": [0.0] * dim, "upper": [L] * dim}
+    d["boundaries"] = {"xyz"[a]: "periodic" for a in range(dim)}
+    d["initial"]["counts"] = [n] * dim
+    d["resolution"]["h"] = 2.5 if dim == 3 else 3.0
+    r = solver.run(scene_from(d), progress=False)
+    assert r.series["neighbours"][0] > 0
+    assert _drift(r, "total") < 1e-6
+
+
+def test_continuity_density_tracks_the_summation_density():
+    """rho_dot = sum_j m_j v_ij . grad_i w_ij is the exact time derivative of the summed density [book 3.7]:
+    integrated with RK4 the two stay together to the integration error."""
+    a = scene_from(fluid(n=10, steps=100, dt=0.01))
+    b = scene_from(fluid(n=10, steps=100, dt=0.01), overrides=["resolution.density=continuity"])
+    ra, rb = solver.run(a, progress=False), solver.run(b, progress=False)
+    from spam.solver import initial_state
+
+    _, _, rates = initial_state(b)
+    rho_cont = rb.state[:, rates.col_rho]
+    rho_there = rates.evaluate(rb.state, 1.0, summed_density=True)["rho"]  # summed at the same positions
+    assert np.abs(rho_cont - rho_there).max() < 1e-8
+    assert np.abs(rho_cont - rho_cont.mean()).max() > 1e-3  # the density did change
+    assert np.abs(ra.state[:, :2] - rb.state[:, :2]).max() < 1e-6
