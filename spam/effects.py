@@ -43,7 +43,9 @@ EFFECTS: dict[str, Effect] = {
         adds=("acceleration",)),
     "damping": Effect(
         "relaxation drag -v/tau [book 2.3, 3.14]",
-        {"tau": Key(float, doc="relaxation time", check=positive)},
+        {"tau": Key(float, doc="relaxation time", check=positive),
+         "start": Key(float, 0.0, "time from which the damping acts (an undamped phase first, book 5.3)",
+                      check=non_negative)},
         adds=("acceleration",)),
     "core": Effect(
         "pair core repulsion phi = epsilon (1 - r^2/sigma^2)^4 for r < sigma [book 3.14, 3.15, 5.3]",

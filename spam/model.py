@@ -34,6 +34,7 @@ class Model:
     D_T: float = 0.0
     gravity: np.ndarray | None = None
     tau: float = 0.0
+    damping_start: float = 0.0
     core_eps: float = 0.0
     core_sigma: float = 1.0
     av_form: str = ""
@@ -101,7 +102,7 @@ def model_from_scene(scene, n_particles: int) -> Model:
     if "gravity" in eff:
         m.gravity = np.asarray(eff.gravity.g, dtype=float)
     if "damping" in eff:
-        m.tau = eff.damping.tau
+        m.tau, m.damping_start = eff.damping.tau, eff.damping.start
     if "core" in eff:
         m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
     if av:

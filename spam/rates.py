@@ -190,7 +190,7 @@ class Rates:
         # body terms
         if m.gravity is not None:
             acc += m.gravity
-        if m.tau:
+        if m.tau and t >= m.damping_start:
             acc -= v / m.tau
         dy = np.empty((N, self.ncomp))
         dy[:, :D] = v_avg if v_avg.size else v

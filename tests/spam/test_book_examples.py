@@ -99,3 +99,22 @@ def test_5_9_shear_flow_to_unit_energy():
     window = (e > 0.9) & (e < 1.1)
     assert window.any()
     assert -pxy[window].mean() == pytest.approx(0.25, rel=0.25)
+
+
+# ---- 5.3 -------------------------------------------------------------------------------------------------
+
+def test_5_3_relaxation_makes_the_density_uniform():
+    """Random points (18 % density error at h = 3) relax under the EAM potential towards the target density 1:
+    in the interior the spread of the particle densities falls from about 0.25 to below 0.05 (we measure 0.03
+    for this 400-particle box), the mean approaches 1, and the damped phase removes the motion."""
+    r = run("book-5.3-relaxation-with-core.toml", "initial.N=400", "domain.lower=[-10.0, -10.0]",
+            "domain.upper=[10.0, 10.0]")
+    first, last = r.snapshots[0]["arrays"], r.snapshots[-1]["arrays"]
+    from spam.interpolation import summation_density
+
+    k = Kernel("lucy", 2, 3.0)
+    inner = lambda x: np.abs(x).max(axis=1) < 6.0  # away from the free walls
+    rho = [summation_density(s["x"], k)[inner(s["x"])] for s in (first, last)]
+    assert rho[0].std() > 0.2 and rho[1].std() < 0.05
+    assert abs(rho[0].mean() - 1.0) > 0.1 and abs(rho[1].mean() - 1.0) < 0.03
+    assert r.series["kinetic"][-1] < 1e-3 * max(r.series["kinetic"])
