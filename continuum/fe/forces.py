@@ -6,10 +6,14 @@ For each live element and quadrature point q (book 2.7, 8.6, 8.8, 2.9):
     s <- radial_return(s)                                  perfect plasticity, spam.solids.plasticity
     sigma = s - (P(rho_e) + q_e) I                         mean stress from the EOS of the element density
     f_I -= sum_q sigma . grad N_I  w_q det J_q              at the new configuration
-The mean stress is element-constant (mean dilatation, rho_e = mass/area exactly), which keeps fully integrated
-quadrilaterals free of volumetric locking during isochoric plastic flow. d = 2 for the 2D yield rules (in-plane
+The mean stress is element-constant (mean dilatation, rho_e = mass/area exactly: the standard remedy, after
+Nagtegaal, Parks and Rice 1974, for volumetric locking of fully integrated quads in isochoric plastic flow). d = 2 for the 2D yield rules (in-plane
 deviator, s_zz = 0), d = 3 for plane-strain von Mises (3D deviator with D_zz = 0, s_zz tracked).
-Single-point quadrilaterals get the Flanagan-Belytschko viscous hourglass force when its coefficient is > 0.
+Bulk artificial viscosity (book 2.6): q = rho l (c_Q^2 l div v^2 - c_L c div v) in compression, l = sqrt(area).
+Single-point quadrilaterals get the Flanagan-Belytschko viscous hourglass force C = kappa rho c l when kappa > 0.
+Erosion (book 9.10): an element whose mean stress reaches the tensile threshold, or whose mean plastic strain
+(plastic work per unit area / Y, book 9.10) reaches its threshold, stops carrying stress; its nodes keep their
+mass (a node left without live elements moves as a free mass point) and its stored energy is reported as eroded.
 """
 
 from __future__ import annotations
