@@ -118,3 +118,42 @@ def test_5_3_relaxation_makes_the_density_uniform():
     assert rho[0].std() > 0.2 and rho[1].std() < 0.05
     assert abs(rho[0].mean() - 1.0) > 0.1 and abs(rho[1].mean() - 1.0) < 0.03
     assert r.series["kinetic"][-1] < 1e-3 * max(r.series["kinetic"])
+
+
+# ---- 3.14 and 3.15 ---------------------------------------------------------------------------------------
+
+def _profile(result, n):
+    """Horizontally averaged density of the final state on heights 0, 1, ..., with mirror images [book 3.14]."""
+    x = result.snapshots[-1]["arrays"]["x"]
+    heights = np.arange(0.0, 2.0 * n, 1.0)
+    return heights, density_profile(x[:, 1], heights, width=n, mirror_at=0.0)
+
+
+# CI variant: dt = 0.1 instead of 0.05 and tau = 30 instead of 200 for t = 600; neither changes the equilibrium
+# (the same profile to 0.005 with the book's dt and 12 000 steps, checked by hand).
+FAST_314 = ("time.dt=0.1", "time.steps=6000", "effects.damping.tau=30.0")
+
+
+def test_3_14_adiabatic_atmosphere_printed_core():
+    """rho(y) = 2 (1 - y/n), n = 20 [book 3.14]. With the core exactly as printed (10 [1 - r^2/sigma^2]^4,
+    sigma^2 = 4/5) the core stiffens the gas where rho exceeds about 1.45, so the floor density stays near 1.6
+    instead of 2 and the displaced mass lifts the bulk profile by about 0.05 (SPEC B.7 found the same): we
+    assert the bulk within 0.08 and the capped floor, and record both as a finding."""
+    r = run("book-3.14-adiabatic-atmosphere.toml", *FAST_314)
+    y, rho = _profile(r, 20.0)
+    bulk = (y >= 6.0) & (y <= 18.0)
+    assert np.abs(rho[bulk] - 2 * (1 - y[bulk] / 20)).max() < 0.08
+    assert rho[y <= 2.0].max() < 1.7
+    assert r.series["kinetic"][-1] < 1e-2  # relaxed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene,n", [("book-3.14-adiabatic-atmosphere.toml", 20.0),
+                                     ("book-3.14-adiabatic-atmosphere-1600.toml", 40.0)])
+def test_3_14_adiabatic_atmosphere_sigma_0_8(scene, n):
+    """With sigma = 0.8 (sigma^2 = 0.64, a plausible reading of the garbled exponent) the core no longer acts at
+    these densities and the profile follows 2 (1 - y/n) to 0.02 from 0.1 n to 0.95 n, for N = 400 and 1600."""
+    r = run(scene, *FAST_314, "effects.core.sigma=0.8")
+    y, rho = _profile(r, n)
+    bulk = (y >= 0.1 * n) & (y <= 0.95 * n)
+    assert np.abs(rho[bulk] - 2 * (1 - y[bulk] / n)).max() < 0.02
