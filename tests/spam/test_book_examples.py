@@ -157,3 +157,37 @@ def test_3_14_adiabatic_atmosphere_sigma_0_8(scene, n):
     y, rho = _profile(r, n)
     bulk = (y >= 0.1 * n) & (y <= 0.95 * n)
     assert np.abs(rho[bulk] - 2 * (1 - y[bulk] / n)).max() < 0.02
+
+
+def _log_density_slope(result, n, y_max):
+    y, rho = _profile(result, n)
+    fit = (y >= 4.0) & (y <= y_max)
+    slope, _ = np.polyfit(y[fit], np.log(rho[fit]), 1)
+    return slope, y, rho
+
+
+FAST_315 = ("time.dt=0.05", "time.t_end=400.0", "effects.damping.tau=20.0", "output.every=200")
+
+
+def test_3_15_isothermal_atmosphere_small():
+    """CI variant of book 3.15 with N = 400 (width 20, g = 1/sqrt(N) = 1/20, so rho = exp(-y/20)), dt = 0.05 and
+    tau = 30 (the equilibrium is independent of both): ln rho falls linearly with slope -1/20 to 5 % over
+    0.2 < g y < 1.5, and rho follows exp(-g y) to 0.02 there."""
+    r = run("book-3.15-isothermal-atmosphere.toml", *FAST_315, "initial.N=400", "domain.upper=[20.0, 40.0]",
+            "effects.gravity.g=[0.0, -0.05]")
+    slope, y, rho = _log_density_slope(r, 20.0, 30.0)
+    assert slope == pytest.approx(-1 / 20, rel=0.05)
+    band = (y >= 4.0) & (y <= 30.0)
+    assert np.abs(rho[band] - np.exp(-y[band] / 20)).max() < 0.02
+
+
+@pytest.mark.slow
+def test_3_15_isothermal_atmosphere_book():
+    """Book 3.15, N = 1600: ln rho linear in y with slope -1/40 (to 3 %; measured 1 %) over 0.1 < g y < 1.5, and
+    rho within 0.02 of exp(-y/40) there (measured 0.013); above g y = 1.5 the density is below 0.22 and the h = 3
+    kernel smooths over the thinning particles."""
+    r = run("book-3.15-isothermal-atmosphere.toml", *FAST_315)
+    slope, y, rho = _log_density_slope(r, 40.0, 60.0)
+    assert slope == pytest.approx(-1 / 40, rel=0.03)
+    band = (y >= 4.0) & (y <= 60.0)
+    assert np.abs(rho[band] - np.exp(-y[band] / 40)).max() < 0.02
