@@ -79,6 +79,13 @@ class Result:
         self.write()
         return entry
 
+    def snapshot_arrays(self, index: int = -1) -> dict:
+        """The raw arrays of a snapshot, from memory or from its npz file."""
+        entry = self.snapshots[index]
+        if "arrays" in entry:
+            return entry["arrays"]
+        return dict(np.load(self.out_dir / entry["npz"]))
+
     # -- output -------------------------------------------------------------------------------
     def to_dict(self) -> dict:
         snaps = [{k: v for k, v in s.items() if k != "arrays"} for s in self.snapshots]

@@ -109,7 +109,7 @@ def test_5_3_relaxation_makes_the_density_uniform():
     for this 400-particle box), the mean approaches 1, and the damped phase removes the motion."""
     r = run("book-5.3-relaxation-with-core.toml", "initial.N=400", "domain.lower=[-10.0, -10.0]",
             "domain.upper=[10.0, 10.0]")
-    first, last = r.snapshots[0]["arrays"], r.snapshots[-1]["arrays"]
+    first, last = r.snapshot_arrays(0), r.snapshot_arrays(-1)
     from spam.interpolation import summation_density
 
     k = Kernel("lucy", 2, 3.0)
@@ -124,7 +124,7 @@ def test_5_3_relaxation_makes_the_density_uniform():
 
 def _profile(result, n):
     """Horizontally averaged density of the final state on heights 0, 1, ..., with mirror images [book 3.14]."""
-    x = result.snapshots[-1]["arrays"]["x"]
+    x = result.snapshot_arrays()["x"]
     heights = np.arange(0.0, 2.0 * n, 1.0)
     return heights, density_profile(x[:, 1], heights, width=n, mirror_at=0.0)
 

@@ -1,0 +1,123 @@
+"""Book figures made by the particle solvers: `spamcv reproduce fig1.7|fig3.7|fig3.8|fig5.9`.
+
+Each function runs the book's scene from data/scenes/ (with `quick`, the shorter CI variant the tests use),
+writes a PNG and the CSV behind it, and returns the quantities compared with the book.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from comparisons.report import book_entry, write_csv  # noqa: E402
+from spam import md, solver  # noqa: E402
+from spam.kernels import Kernel  # noqa: E402
+from spam.profiles import density_profile  # noqa: E402
+from spam.result.provenance import REPO  # noqa: E402
+from spam.scene import load_scene  # noqa: E402
+
+SCENES = REPO / "data" / "scenes"
+
+
+def _run(name, overrides, out: Path, module=solver):
+    return module.run(load_scene(SCENES / name, overrides), out_dir=out / Path(name).stem, progress=True)
+
+
+def _plot(path, x, ys: dict, xlabel, ylabel, title):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, (y, style) in ys.items():
+        ax.plot(x, y, style, label=label)
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def figure_1_7(out: Path, quick: bool) -> list[dict]:
+    """Energy history of the 16-particle molecular dynamics with RK4, dt = 0.002, to t = 12 [book 1.9]."""
+    r = _run("book-1.9-molecular-dynamics.toml", ["output.every=10"], out, module=md)
+    t, E = np.array(r.series["time"]), np.array(r.series["total"])
+    rows = [{"time": a, "total": b, "kinetic": c} for a, b, c in zip(t, E, r.series["kinetic"])]
+    write_csv(out / "fig1.7-energy.csv", rows)
+    _plot(out / "fig1.7-energy.png", t, {"total": (E, "-"), "kinetic": (r.series["kinetic"], "--")}, "t", "energy",
+          "Book 1.9: 16-particle MD, RK4, dt = 0.002")
+    return [book_entry("total energy at t = 12", 16.0, E[-1], "RK4 keeps five digits (book 1.9)")]
+
+
+def figure_3_7(out: Path, quick: bool) -> list[dict]:
+    """Density profile of the adiabatic atmosphere, N = 400 (and 1600 unless quick) [book 3.14]."""
+    entries = []
+    fast = ["time.dt=0.1", "time.steps=6000", "effects.damping.tau=30.0"]
+    cases = [("book-3.14-adiabatic-atmosphere.toml", 20.0)]
+    if not quick:
+        cases.append(("book-3.14-adiabatic-atmosphere-1600.toml", 40.0))
+    for name, n in cases:
+        for label, extra in (("printed core", []), ("sigma = 0.8", ["effects.core.sigma=0.8"])):
+            r = _run(name, fast + extra, out / label.replace(" ", "_"))
+            y = np.arange(0.0, 1.1 * n, 0.5)
+            rho = density_profile(r.snapshot_arrays()["x"][:, 1], y, width=n, mirror_at=0.0)
+            theory = np.clip(2 * (1 - y / n), 0, None)
+            tag = f"fig3.7-N{int(n * n)}-{label.replace(' ', '_')}"
+            write_csv(out / f"{tag}.csv", [{"y": a, "rho": b, "theory": c} for a, b, c in zip(y, rho, theory)])
+            _plot(out / f"{tag}.png", y, {"SPAM": (rho, "-"), "2 (1 - y/n)": (theory, "--")}, "y", "density",
+                  f"Book 3.14, N = {int(n * n)}, {label}")
+            mid = np.argmin(np.abs(y - 0.5 * n))
+            entries.append(book_entry(f"rho(n/2), N = {int(n * n)}, {label}", 1.0, rho[mid]))
+            entries.append(book_entry(f"rho(0.05 n), N = {int(n * n)}, {label}", 1.9,
+                                      rho[np.argmin(np.abs(y - 0.05 * n))],
+                                      "the printed core caps the floor density (SPEC B.7)" if "printed" in label
+                                      else ""))
+    return entries
+
+
+def figure_3_8(out: Path, quick: bool) -> list[dict]:
+    """Density profile of the isothermal atmosphere [book 3.15]; quick: N = 400 with g = 1/20."""
+    fast = ["time.dt=0.05", "time.t_end=400.0", "effects.damping.tau=20.0", "output.every=200"]
+    n = 20.0 if quick else 40.0
+    if quick:
+        fast += ["initial.N=400", "domain.upper=[20.0, 40.0]", "effects.gravity.g=[0.0, -0.05]"]
+    r = _run("book-3.15-isothermal-atmosphere.toml", fast, out)
+    y = np.arange(0.0, 2.0 * n, 0.5)
+    rho = density_profile(r.snapshot_arrays()["x"][:, 1], y, width=n, mirror_at=0.0)
+    theory = np.exp(-y / n)
+    write_csv(out / "fig3.8-profile.csv", [{"y": a, "rho": b, "theory": c} for a, b, c in zip(y, rho, theory)])
+    _plot(out / "fig3.8-profile.png", y, {"SPAM": (rho, "-"), "exp(-y/n)": (theory, "--")}, "y", "density",
+          f"Book 3.15, N = {int(n * n)}")
+    fit = (y >= 4.0) & (y <= 1.5 * n)
+    slope = np.polyfit(y[fit], np.log(rho[fit]), 1)[0]
+    return [book_entry("d ln rho / d y", -1.0 / n, slope)]
+
+
+def figure_5_9(out: Path, quick: bool) -> list[dict]:
+    """Shear stress and energy per particle of the sheared Lucy fluid, N = 2304, strain rate 0.05 [book 5.9]."""
+    r = _run("book-5.9-periodic-shear-flow.toml", ["time.t_end=30.0" if quick else "time.t_end=130.0",
+                                                   "output.every=10"], out)
+    n = r.resolution["N"]
+    w0 = Kernel("lucy", 2, 3.0).w0
+    t = np.array(r.series["time"])
+    e = (np.array(r.series["kinetic"]) + np.array(r.series["internal"]) - n * w0 / 2) / n
+    stress = -np.array(r.series["P_xy"])
+    write_csv(out / "fig5.9.csv", [{"time": a, "shear_stress": b, "energy_per_particle": c}
+                                   for a, b, c in zip(t, stress, e)])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.5))
+    a1.plot(t, stress)
+    a1.set(xlabel="t", ylabel="-P_xy", title="shear stress")
+    a2.plot(t, e)
+    a2.set(xlabel="t", ylabel="energy per particle", title="energy")
+    fig.suptitle("Book 5.9: N = 2304, strain rate 0.05")
+    fig.tight_layout()
+    fig.savefig(out / "fig5.9.png", dpi=120)
+    plt.close(fig)
+    entries = [book_entry("energy per particle at t = 0", 0.5, e[0])]
+    early = (t >= 10) & (t <= 30)
+    entries.append(book_entry("shear stress at the start (t = 10-30)", 0.025, stress[early].mean()))
+    late = (e > 0.9) & (e < 1.1)
+    if late.any():
+        entries.append(book_entry("shear stress at energy 1.0 per particle", 0.25, stress[late].mean()))
+    return entries
