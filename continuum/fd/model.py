@@ -67,13 +67,14 @@ class Model:
         rho, vx, vy, e, _ = self.split(y)
         drho, dvx, dvy, de, dbudget = self.split(self._out)
         g = self.grid
-        heat_in, heat_out, heat_sides, power = kernels.zone_pass(
+        zone_pass, node_pass = kernels.kernels_for(g.nx * g.ny)
+        heat_in, heat_out, heat_sides, power = zone_pass(
             rho, vx, vy, e, g.dx, g.dy, g.periodic,
             self.viscous, self.nu is not None, self.nu if self.nu is not None else (self.eta or 0.0),
             self.conducting, self.diffusivity is not None,
             C_V * self.diffusivity if self.diffusivity is not None else (self.kappa or 0.0),
             self.side_conducting, self.gravity[0], self.gravity[1], self.zone, drho)
-        kernels.node_pass(rho, vx, vy, self.zone, g.dx, g.dy, g.periodic, self.side_conducting,
+        node_pass(rho, vx, vy, self.zone, g.dx, g.dy, g.periodic, self.side_conducting,
                           self.gravity[0], self.gravity[1], dvx, dvy, de)
         dbudget[0], dbudget[1], dbudget[2], dbudget[3] = heat_in, heat_out, heat_sides, power
         return self._out

@@ -21,7 +21,6 @@ SXX, SXY, SYY, QX, QY, WORK, VXX, VXY, VYX, VYY, TX, TY = range(12)
 ZONE_FIELDS = 12
 
 
-@numba.njit(cache=True, parallel=True)
 def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, conducting, kappa_per_rho, kappa,
               side_conducting, gx, gy, zone, drho):
     """Steps 1 and 2: zone continuity rate, zone gradients, stress, heat flux and work grad v : sigma.
@@ -117,7 +116,6 @@ def _avg(zone, f, j, ie, iw):
     return 0.25 * (zone[f, j, ie] + zone[f, j, iw] + zone[f, j - 1, ie] + zone[f, j - 1, iw])
 
 
-@numba.njit(cache=True, parallel=True)
 def node_pass(rho, vx, vy, zone, dx, dy, periodic, side_conducting, gx, gy, dvx, dvy, de):
     """Step 3: node divergences of stress and heat flux, advection and work from the four surrounding zones."""
     ny, nx = rho.shape
@@ -159,3 +157,19 @@ def node_pass(rho, vx, vy, zone, dx, dy, periodic, side_conducting, gx, gy, dvx,
             dvy[j, i] = -(u * _avg(zone, VYX, j, ie, iw) + w * _avg(zone, VYY, j, ie, iw)) + div_sy / rho_n + gy
             div_q = _ddx(zone, QX, j, ie, iw, dx) + _ddy(zone, QY, j, ie, iw, dy)
             de[j, i] = -(u * _avg(zone, TX, j, ie, iw) + w * _avg(zone, TY, j, ie, iw)) + (_avg(zone, WORK, j, ie, iw) - div_q) / rho_n
+
+
+#: zones from which the row-parallel kernels pay for their thread start-up (smaller grids run serial, as do all
+#: grids when numba has one thread)
+PARALLEL_ZONES = 10_000
+_zone_parallel = numba.njit(cache=True, parallel=True)(zone_pass)
+_node_parallel = numba.njit(cache=True, parallel=True)(node_pass)
+_zone_serial = numba.njit(cache=True)(zone_pass)
+_node_serial = numba.njit(cache=True)(node_pass)
+
+
+def kernels_for(zones: int):
+    """(zone_pass, node_pass) compiled serial or row-parallel for a grid of `zones` zones."""
+    if zones >= PARALLEL_ZONES and numba.get_num_threads() > 1:
+        return _zone_parallel, _node_parallel
+    return _zone_serial, _node_serial
