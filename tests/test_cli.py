@@ -68,3 +68,13 @@ def test_every_subcommand_has_help(capsys):
             main(cmd)
         assert e.value.code == 0
     assert "--set" in capsys.readouterr().out
+
+
+def test_reproduce_writes_png_csv_and_summary(tmp_path, capsys):
+    out = tmp_path / "fig"
+    assert main(["reproduce", "fig1.7", "--quick", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    (entry,) = summary["quantities"]
+    assert set(entry) >= {"name", "book", "ours", "relative_difference"}
+    assert abs(entry["relative_difference"]) < 1e-5  # five digits of the book's E = 16
+    assert (out / "fig1.7-energy.png").stat().st_size > 1000 and (out / "fig1.7-energy.csv").exists()
