@@ -24,10 +24,11 @@ CASES_2_10 = (
 )
 NOTE_2_10 = (
     "Literal reading of SPEC B.6 (rho at zones; v, e at nodes; eta = rho nu, kappa = rho D_T; no-slip fixed-T walls). "
-    "The book's 9 matches rigid side walls that conduct (linear T held), not insulated ones. No reading we tried "
-    "reaches 23 with periodic sides; grid refinement does not change ours (see grid_convergence). Plausible causes: "
-    "a different amplitude/normalisation of KE in the book (e.g. sum of v^2 without 1/2 or a different zone count), "
-    "a different g (Ra) or transport choice, or a different attractor. Not tuned."
+    "The book's 9 matches rigid side walls that conduct (linear T held), not insulated ones. Nothing we tried reaches "
+    "23 as a steady periodic value: the grid-converged value is 15.32 and the initial amplitude does not change the "
+    "attractor. The periodic transient overshoots to about 25 near t = 500 (a not-yet-stationary reading would be "
+    "near 23, but then the static value would not be 9). Probes at 40 x 20: constant eta = kappa gives 16.0; larger g "
+    "lowers KE (the layer nears the adiabat; g = 1/40 maximises Ra_eff); nu = 0.2 gives 38. Not tuned."
 )
 
 
@@ -79,7 +80,7 @@ def figure_2_10(out_dir: Path, quick: bool) -> list[dict]:
     for stem, label, key in CASES_2_10:
         r = _run_case(stem, out_dir, quick)
         results[label] = r
-        plot_fields(r.model, r.state, out_dir / f"fig2.10_{stem.split('-', 3)[-1]}.png",
+        plot_fields(r.model, r.state, out_dir / f"fig2.10_{stem.replace('book-2.12-rayleigh-benard-', '')}.png",
                     f"{label}: KE = {r.final['kinetic_energy']:.2f} (book {ref[key]['value']:g})")
         entries += _case_entries(label, r, ref[key]["value"])
     f = results["periodic sides"].final
