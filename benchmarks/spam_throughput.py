@@ -1,0 +1,243 @@
+"""SPAM throughput on 2D periodic ideal-gas lattices, against a plain-C loop of the same passes [issue 2, part 5].
+
+Run by `spamcv bench --only spam` (`--quick`: N = 1e4 only, fewer repeats). The scene: a square lattice at unit
+density, N = n x n, a random displacement of +-0.1 spacing per axis, ideal gas e = 1 (P = rho e), Lucy's weight
+with h = 3 spacings, periodic box, effects = pressure (and, for one line, heat conduction as well).
+
+Definitions printed with the table:
+* particle-updates/s = N x right-hand-side evaluations / wall second;
+* pair interactions/s = neighbour-table entries processed per pair pass (sum of the counts, each ordered pair i, j
+  once per pass) x pair passes per right-hand side (2: density, forces; 3 with conduction: + gradients) / second;
+  the neighbour build is part of the timed right-hand side but not counted as a pass;
+* C ratio = C time / our time per right-hand side on the same thread count (1 = as fast as C);
+* parallel efficiency = t(1 thread) / (2 t(2 threads));
+* memory = (peak resident set during one RK4 step - resident set before the state existed) / N;
+* compile time = first call minus later calls, in a fresh process with an empty numba cache (cold) and again with
+  that cache filled (cached).
+Every time is the best of several repeats (the machine is shared; best-of filters out other load).
+"""
+
+from __future__ import annotations
+
+import gc
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "c"))
+import spam_pairs  # noqa: E402
+
+H = 3.0
+DISPLACEMENT = 0.1
+DT = 0.01
+
+SCENE = """
+[scene]
+name = "bench-ideal-gas-{n}x{n}"
+solver = "spam"
+description = "2D periodic ideal gas on a perturbed square lattice, h = 3 spacings (throughput benchmark)"
+[domain]
+dimension = 2
+lower = [0.0, 0.0]
+upper = [{n}.0, {n}.0]
+[boundaries]
+x = "periodic"
+y = "periodic"
+[material]
+eos = "ideal_gas"
+[initial]
+lattice = "square"
+counts = [{n}, {n}]
+displacement = {displacement}
+e = 1.0
+seed = 5
+[resolution]
+kernel = "lucy"
+h = {h}
+[time]
+dt = {dt}
+steps = 1
+[effects.pressure]
+"""
+CONDUCTION = "[effects.heat_conduction]\nD_T = 1.0\n"
+
+
+def scene(n_side: int, conduction: bool = False):
+    """The benchmark scene for an n_side x n_side lattice, validated like any scene file."""
+    from spam.scene import load_scene
+
+    text = SCENE.format(n=n_side, displacement=DISPLACEMENT, h=H, dt=DT) + (CONDUCTION if conduction else "")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "bench.toml"
+        path.write_text(text)
+        return load_scene(path)
+
+
+def best_time(fn, repeats: int, calls: int = 1) -> float:
+    """Best over `repeats` of the mean wall time of `calls` consecutive calls of fn."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+# ---- memory ----------------------------------------------------------------------------------------------
+
+def _status_kb(field: str) -> int:
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith(field + ":"):
+            return int(line.split()[1])
+    raise KeyError(field)
+
+
+def _reset_peak() -> bool:
+    """Reset the kernel's peak-RSS mark to the current RSS (Linux clear_refs); False where not possible."""
+    try:
+        Path("/proc/self/clear_refs").write_text("5")
+        return True
+    except OSError:
+        return False
+
+
+def memory_per_particle(n_side: int) -> float:
+    """Bytes per particle: peak RSS during an RK4 step (state, neighbour table and every temporary) minus the RSS
+    before the state was made, over N. NaN where the peak cannot be reset (not Linux)."""
+    from spam.integrators import rk4
+    from spam.solver import initial_state
+
+    gc.collect()
+    before = _status_kb("VmRSS")
+    y, model, rates = initial_state(scene(n_side))
+    gc.collect()
+    if not _reset_peak():
+        return float("nan")
+    rates.post_step(rk4(rates, y, 0.0, DT), DT)
+    return (_status_kb("VmHWM") - before) * 1024.0 / len(y)
+
+
+# ---- compile time ----------------------------------------------------------------------------------------
+
+_COMPILE_PROBE = """
+import json, sys, time
+sys.path.insert(0, {bench!r})
+t0 = time.perf_counter()
+import spam_throughput as b
+from spam.integrators import rk4
+from spam.solver import initial_state
+imported = time.perf_counter() - t0
+out = {{"import_s": imported}}
+for label, conduction in (("pressure", False), ("conduction", True)):
+    y, model, rates = initial_state(b.scene(24, conduction))
+    t0 = time.perf_counter(); rates.post_step(rk4(rates, y, 0.0, b.DT), b.DT); first = time.perf_counter() - t0
+    later = b.best_time(lambda: rates.post_step(rk4(rates, y, 0.0, b.DT), b.DT), 5)
+    out[label] = first - later
+print(json.dumps(out))
+"""
+
+
+def compile_times() -> dict:
+    """Numba compile time of one RK4 step (all passes), cold (empty cache) and from the filled on-disk cache."""
+    code = _COMPILE_PROBE.format(bench=str(Path(__file__).resolve().parent))
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for state in ("cold", "cached"):
+            run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            out[state] = json.loads(run.stdout.strip().splitlines()[-1])
+    return out
+
+
+# ---- throughput ------------------------------------------------------------------------------------------
+
+def _threads(wanted) -> list[int]:
+    return sorted({t for t in (wanted or [1]) if 1 <= t <= numba.config.NUMBA_NUM_THREADS})
+
+
+def _measure(n_side: int, threads: list[int], repeats: int, steps: int, conduction: bool, with_c: bool):
+    """Rows for one lattice: ours per thread count (and the C reference on the same state)."""
+    from spam.integrators import rk4
+    from spam.solver import initial_state
+
+    y, model, rates = initial_state(scene(n_side, conduction))
+    n = len(y)
+    rates(y, 0.0)  # compile (or load from cache) and size the neighbour table outside the timing
+    fields = rates.evaluate(y, 0.0)
+    entries = int(fields["count"].sum())
+    pair_passes = 3 if conduction else 2
+    label = "spam pressure + heat conduction" if conduction else "spam pressure"
+    c_ref = spam_pairs.load(n, model.boundaries.lower, model.boundaries.length, model.h, model.norm) \
+        if with_c else None
+    rows, ours, theirs = [], {}, {}
+    for t in threads:
+        numba.set_num_threads(t)
+        rates(y, 0.0)
+        rhs = best_time(lambda: rates(y, 0.0), repeats)
+        build = best_time(lambda: rates.cells.build(rates.positions(y, 0.0), n), repeats)
+        step = best_time(lambda: rates.post_step(rk4(rates, y, 0.0, DT), DT), max(1, repeats // 2), steps)
+        ours[t] = rhs
+        row = {"benchmark": label, "N": n, "threads": t, "neighbours": round(entries / n, 2),
+               "rhs_ms": rhs * 1e3, "build_ms": build * 1e3, "rk4_step_ms": step * 1e3,
+               "particle_updates_per_s": n / rhs, "pair_interactions_per_s": entries * pair_passes / rhs}
+        if c_ref is not None:
+            c_ref.set_threads(t)
+            dy = np.empty_like(y)
+            c_ref.rhs(y, model.mass, dy)
+            theirs[t] = best_time(lambda: c_ref.rhs(y, model.mass, dy), repeats)
+            row["C_ratio"] = theirs[t] / rhs
+        rows.append(row)
+    if c_ref is not None:
+        x = rates.positions(y, 0.0)
+        for t in threads:
+            c_ref.set_threads(t)
+            c_build = best_time(lambda: c_ref.neighbours(x), repeats)
+            rows.append({"benchmark": "C reference (same passes)", "N": n, "threads": t,
+                         "neighbours": round(entries / n, 2), "rhs_ms": theirs[t] * 1e3, "build_ms": c_build * 1e3,
+                         "particle_updates_per_s": n / theirs[t], "pair_interactions_per_s": 2 * entries / theirs[t]})
+    for times, first in ((ours, 0), (theirs, len(threads))):
+        if 1 in times and 2 in times:
+            rows[first + threads.index(2)]["parallel_efficiency"] = times[1] / (2.0 * times[2])
+    return rows
+
+
+def run(args) -> list[dict]:
+    sizes = [10_000] if args.quick else (args.sizes or [10_000, 100_000, 1_000_000])
+    threads = _threads(args.threads)
+    repeats = 3 if args.quick else 5
+    configured = numba.get_num_threads()
+    print(__doc__.split("Definitions printed with the table:")[1].rstrip())
+    print("Same algorithm in C and numba (cell list, full neighbour gather, no Newton's-third-law halving), so the "
+          "C ratio measures implementation quality.")
+    rows = []
+    try:
+        for size in sizes:
+            n_side = int(round(np.sqrt(size)))
+            steps = args.steps or max(1, 100_000 // size)
+            reps = repeats if size < 1_000_000 else 2
+            block = _measure(n_side, threads, reps, steps, conduction=False, with_c=True)
+            numba.set_num_threads(configured)
+            block[0]["memory_B_per_particle"] = memory_per_particle(n_side)
+            rows += block
+            rows += _measure(n_side, threads, reps, steps, conduction=True, with_c=False)
+        numba.set_num_threads(configured)
+        compiled = compile_times()
+    finally:
+        numba.set_num_threads(configured)
+    for state in ("cold", "cached"):
+        rows.append({"benchmark": f"numba compile ({state} cache)", "N": 24 * 24, "threads": configured,
+                     "compile_s": compiled[state]["pressure"],
+                     "note": f"first RK4 step minus later ones; the conduction scene adds "
+                             f"{compiled[state]['conduction']:.2f} s; import {compiled[state]['import_s']:.2f} s"})
+    columns = []
+    for row in rows:
+        columns += [k for k in row if k not in columns]
+    return [{c: row.get(c, "") for c in columns} for row in rows]
