@@ -158,7 +158,7 @@ def check(scene):
 def initial_state(scene):
     uniform = spam_solver._random(scene)
     x = spam_solver.initial_positions(scene, uniform)
-    v = spam_solver.initial_velocities(scene, x.shape[0], x.shape[1], uniform)
+    v = spam_solver.initial_velocities(scene, x, uniform)
     rates = PairRates(scene, x.shape[0])
     return np.concatenate([x, v], axis=1), _MDModel(rates), rates
 

@@ -8,6 +8,7 @@ from spam import eos
 from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES
 from spam.diagnostics import diagnostics, health
 from spam.effects import effect_schemas
+from spam.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, random_points, square, triangular
@@ -64,7 +65,8 @@ SCHEMA = {
         "region_lower": Key(list, [], "lower corner of the random region (default: the box)", item=float),
         "region_upper": Key(list, [], "upper corner of the random region (default: the box)", item=float),
         "displacement": Key(float, 0.0, "random displacement amplitude (uniform in +-a per axis)", check=non_negative),
-        "velocity": Key(str, "zero", "initial velocities", choices=("zero", "random")),
+        "velocity": Key(str, "zero", "initial velocities: zero, random, or the roll patterns of book 2.12",
+                        choices=("zero", "random") + ROLLS[:2]),
         "velocity_amplitude": Key(float, 1.0, "random velocities uniform in +-amplitude", check=non_negative),
         "kinetic_energy": Key(float, 0.0, "rescale velocities to this kinetic energy (0: no rescaling)",
                               check=non_negative),
@@ -73,6 +75,8 @@ SCHEMA = {
                    choices=("numpy", "book")),
         "seed": Key(int, 1, "seed of the numpy generator"),
         "e": Key(float, 0.0, "specific internal energy (ideal gas)"),
+        "temperature": Key(list, [], "[T_bottom, T_top]: temperature linear in y instead of a uniform e (ideal gas)",
+                           item=float),
         "file": Key(str, "", "npz file with x (and v) for lattice = 'file'"),
     },
     "resolution": {
@@ -143,14 +147,19 @@ def initial_positions(scene, uniform) -> np.ndarray:
     return x
 
 
-def initial_velocities(scene, n, dim, uniform) -> np.ndarray:
+def initial_velocities(scene, x, uniform) -> np.ndarray:
+    """Zero, uniform random in +-amplitude (drift removed), or a roll pattern at the particle positions."""
     ini = scene.initial
-    if ini.velocity == "zero":
-        v = np.zeros((n, dim))
-    else:
+    n, dim = x.shape
+    v = np.zeros((n, dim))
+    if ini.velocity == "random":
         v = ini.velocity_amplitude * (2.0 * uniform((n, dim)) - 1.0)
-    if ini.remove_drift and n > 1:
-        v -= v.mean(axis=0)
+        if ini.remove_drift and n > 1:
+            v -= v.mean(axis=0)
+    elif ini.velocity in ROLLS:
+        dom = scene.domain
+        v[:, 0], v[:, 1] = roll_velocity(x[:, 0], x[:, 1], dom.lower, dom.upper, ini.velocity,
+                                         ini.velocity_amplitude, periodic=scene.boundaries.x == "periodic")
     if ini.kinetic_energy:
         ke = 0.5 * scene.material.mass * (v * v).sum()
         if ke == 0:
@@ -164,7 +173,7 @@ def initial_state(scene):
     uniform = _random(scene)
     x = initial_positions(scene, uniform)
     n, dim = x.shape
-    v = initial_velocities(scene, n, dim, uniform)
+    v = initial_velocities(scene, x, uniform)
     if scene.initial.lattice == "file":
         data = np.load(scene.initial.file)
         if "v" in data:
@@ -174,7 +183,12 @@ def initial_state(scene):
     y = np.zeros((n, rates.ncomp))
     y[:, :dim], y[:, dim:2 * dim] = x, v
     if rates.col_e >= 0:
-        y[:, rates.col_e] = scene.initial.e
+        ini, dom = scene.initial, scene.domain
+        if ini.temperature:
+            T = linear_temperature(x[:, 1], dom.lower[1], dom.upper[1], *ini.temperature)
+            y[:, rates.col_e] = T * model.cv
+        else:
+            y[:, rates.col_e] = ini.e
     if rates.col_rho >= 0:  # continuity density starts from the summed density
         y[:, rates.col_rho] = rates.evaluate(y, 0.0, summed_density=True)["rho"]
     return y, model, rates
@@ -241,6 +255,12 @@ def check(scene):
     t = scene.time
     if (t.steps > 0) == (t.t_end > 0):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
+    ini = scene.initial
+    if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
+        raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
+                         f"gas in 2 or 3 dimensions")
+    if ini.velocity in ROLLS and dim != 2:
+        raise SceneError(f"key 'initial.velocity' = {ini.velocity!r}: roll patterns are two-dimensional")
     # the particles themselves: inside the domain wherever the boundary is not open
     x = initial_positions(scene, _random(scene))
     if x.shape[1] != dim:
