@@ -91,9 +91,10 @@ class Model:
     def stable_dt(self, y: np.ndarray) -> dict:
         """Acoustic and diffusive RK4 limits for the state y (SPEC A.13.4, B.6.8).
 
-        Sound: the staggered gradient/divergence pair has the largest eigenvalue 2 (c + |v|) / dx on the imaginary
-        axis. Diffusion: the zone-gradient Laplacian has the largest eigenvalue 4 D / dx^2 per direction pair
-        (8 D/dx^2 bound used here, with the shear-viscosity cross terms), on the real axis.
+        Sound: the staggered gradient/divergence pair has the largest eigenvalue 2 (c + |v|) / h on the imaginary
+        axis. Diffusion: bounded by 8 D / h^2 on the real axis (the conduction symbol alone peaks at 4 D / h^2; the
+        viscous operator with its cross terms is larger). The bound is about 1.5x safe: at h = 0.5, nu = 0.4 it
+        gives 0.218, and dt = 0.30 runs stably where 0.35 does not.
         """
         rho, vx, vy, e, _ = self.split(y)
         g = self.grid
