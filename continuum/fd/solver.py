@@ -223,6 +223,11 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     result.final = _final(result, nums, detector, clock, model, dt)
     result.state = clock["y"]
     result.model = model
+    if result.out_dir is not None:
+        from continuum.fd.plots import plot_fields
+
+        plot_fields(model, clock["y"], result.out_dir / "fields" / "final.png",
+                    f"{scene.name}: t = {clock['t']:.0f}, KE = {result.final['kinetic_energy']:.3g}")
     result.write()
     return result
 
