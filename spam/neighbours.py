@@ -15,19 +15,24 @@ import numpy as np
 
 
 @numba.njit(cache=True, inline="always")
+def image(d, periodic, length):
+    """Nearest image of a coordinate difference d along a periodic axis of length L, if |d| < L [book 1.9]."""
+    if periodic:
+        if d > 0.5 * length:
+            d -= length
+        elif d < -0.5 * length:
+            d += length
+    return d
+
+
+@numba.njit(cache=True, inline="always")
 def separation(x, i, j, a, periodic, length):
     """x_i - x_j along axis a, nearest image where the axis is periodic [book 1.9, 5.4].
 
     Positions in periodic directions are kept inside the box (see `wrap`), so |x_i - x_j| < L there and one
     conditional shift gives the nearest image.
     """
-    d = x[i, a] - x[j, a]
-    if periodic[a]:
-        if d > 0.5 * length[a]:
-            d -= length[a]
-        elif d < -0.5 * length[a]:
-            d += length[a]
-    return d
+    return image(x[i, a] - x[j, a], periodic[a], length[a])
 
 
 @numba.njit(cache=True, parallel=True)
@@ -48,9 +53,9 @@ def wrap(x, lower, periodic, length):
 
 @numba.njit(cache=True)
 def _bin(x, lower, cell_size, ncell):
+    """Cell of every point, row-major over the cell grid (points beyond the grid go to its edge cells)."""
     m, dim = x.shape
     cell = np.empty(m, dtype=np.int64)
-    coords = np.empty((m, dim), dtype=np.int64)
     for p in range(m):
         c = 0
         for a in range(dim):
@@ -59,15 +64,14 @@ def _bin(x, lower, cell_size, ncell):
                 k = ncell[a] - 1
             elif k < 0:
                 k = 0
-            coords[p, a] = k
             c = c * ncell[a] + k
         cell[p] = c
-    return cell, coords
+    return cell
 
 
 @numba.njit(cache=True)
 def _counting_sort(cell, ncells):
-    """Stable order of points by cell, and the start of each cell in that order."""
+    """Stable order of points by cell and the start of each cell in that order."""
     start = np.zeros(ncells + 1, dtype=np.int64)
     for p in range(cell.size):
         start[cell[p] + 1] += 1
@@ -81,44 +85,79 @@ def _counting_sort(cell, ncells):
     return order, start
 
 
+@numba.njit(cache=True)
+def _adjacent_cells(ncell, offsets, periodic):
+    """For every cell, the cells one step away in the order of `offsets` (itself included); -1 beyond an open
+    side, and -1 for the offsets that alias an already listed cell when a periodic axis has fewer than 3 cells."""
+    dim = ncell.size
+    ncells = 1
+    for a in range(dim):
+        ncells *= ncell[a]
+    adjacent = np.empty((ncells, offsets.shape[0]), dtype=np.int64)
+    coords = np.empty(dim, dtype=np.int64)
+    for c in range(ncells):
+        rest = c
+        for a in range(dim - 1, -1, -1):
+            coords[a] = rest % ncell[a]
+            rest //= ncell[a]
+        for o in range(offsets.shape[0]):
+            cc = 0
+            for a in range(dim):
+                k = coords[a] + offsets[o, a]
+                if periodic[a]:
+                    if (ncell[a] == 1 and offsets[o, a] != -1) or (ncell[a] == 2 and offsets[o, a] == 1):
+                        cc = -1
+                        break
+                    k %= ncell[a]
+                elif k < 0 or k >= ncell[a]:
+                    cc = -1
+                    break
+                cc = cc * ncell[a] + k
+            adjacent[c, o] = cc
+    return adjacent
+
+
 @numba.njit(cache=True, parallel=True)
-def _fill(x, n_query, h, coords, start, order, ncell, offsets, periodic, length, neighbours, count):
+def _fill(x, n_query, h, cell, start, order, adjacent, periodic, length, neighbours, count):
+    """Rows of the neighbour table, cell by cell: the candidates of a cell's points are the points of its
+    adjacent cells, read from a cell-ordered copy of the positions (contiguous, cache-friendly)."""
     m, dim = x.shape
     h2 = h * h
     capacity = neighbours.shape[1]
+    x_sorted = np.empty((m, dim))
+    for s in numba.prange(m):
+        for a in range(dim):
+            x_sorted[s, a] = x[order[s], a]
     overflow = 0
-    for i in numba.prange(n_query):
-        n = 0
-        for o in range(offsets.shape[0]):
-            c = 0
-            skip = False
-            for a in range(dim):
-                k = coords[i, a] + offsets[o, a]
-                if periodic[a]:
-                    # with fewer than 3 cells some offsets alias the same cell: visit each cell once
-                    if (ncell[a] == 1 and offsets[o, a] != -1) or (ncell[a] == 2 and offsets[o, a] == 1):
-                        skip = True
-                    k %= ncell[a]
-                elif k < 0 or k >= ncell[a]:
-                    skip = True
-                c = c * ncell[a] + k
-            if skip:
+    for c in numba.prange(start.size - 1):
+        for t in range(start[c], start[c + 1]):
+            i = order[t]
+            if i >= n_query:
                 continue
-            for s in range(start[c], start[c + 1]):
-                j = order[s]
-                if j == i:
+            n = 0
+            for o in range(adjacent.shape[1]):
+                cc = adjacent[c, o]
+                if cc < 0:
                     continue
-                r2 = 0.0
-                for a in range(dim):
-                    d = separation(x, i, j, a, periodic, length)
-                    r2 += d * d
-                if r2 < h2:
-                    if n < capacity:
-                        neighbours[i, n] = j
-                    n += 1
-        count[i] = n
-        if n > capacity:
-            overflow = max(overflow, n)
+                for s in range(start[cc], start[cc + 1]):
+                    if s == t:
+                        continue
+                    if dim == 2:  # the common case unrolled, same sums (the loop below is ~2x slower)
+                        d0 = image(x[i, 0] - x_sorted[s, 0], periodic[0], length[0])
+                        d1 = image(x[i, 1] - x_sorted[s, 1], periodic[1], length[1])
+                        r2 = 0.0 + d0 * d0 + d1 * d1
+                    else:
+                        r2 = 0.0
+                        for a in range(dim):
+                            d = image(x[i, a] - x_sorted[s, a], periodic[a], length[a])
+                            r2 += d * d
+                    if r2 < h2:
+                        if n < capacity:
+                            neighbours[i, n] = order[s]
+                        n += 1
+            count[i] = n
+            if n > capacity:
+                overflow = max(overflow, n)
     return overflow
 
 
@@ -149,14 +188,15 @@ class CellList:
     def build(self, x: np.ndarray, n_query: int):
         """Neighbour table for points x[:n_query] among all of x (periodic coordinates already wrapped)."""
         lower, cell_size, ncell = self._grid(x)
-        cell, coords = _bin(x, lower, cell_size, ncell)
+        cell = _bin(x, lower, cell_size, ncell)
         order, start = _counting_sort(cell, int(np.prod(ncell)))
+        adjacent = _adjacent_cells(ncell, self.offsets, self.periodic)
         if self.neighbours.shape[0] != n_query:
             self.neighbours = np.zeros((n_query, self.neighbours.shape[1]), dtype=np.int32)
             self.count = np.zeros(n_query, dtype=np.int32)
         while True:
-            overflow = _fill(x, n_query, self.h, coords, start, order, ncell, self.offsets, self.periodic,
-                             self.length, self.neighbours, self.count)
+            overflow = _fill(x, n_query, self.h, cell, start, order, adjacent, self.periodic, self.length,
+                             self.neighbours, self.count)
             if overflow == 0:
                 break
             self.neighbours = np.zeros((n_query, overflow + 8), dtype=np.int32)
