@@ -101,18 +101,18 @@ def check(scene) -> None:
     if width <= 0 or height <= 0:
         raise SceneError(f"key 'domain.upper' = {d.upper!r}: expected a corner above and right of domain.lower "
                          f"{d.lower!r}")
-    fx, fy = width / scene.resolution.nx, height / scene.resolution.ny
-    if not np.isclose(fx, fy, rtol=1e-9):
+    dx, dy = width / scene.resolution.nx, height / scene.resolution.ny
+    if not np.isclose(dx, dy, rtol=1e-9):
         raise SceneError(f"keys 'resolution.nx', 'resolution.ny' = {scene.resolution.nx}, {scene.resolution.ny}: "
-                         f"expected square zones (book 2.12, dx = dy); got dx = {fx:.6g}, dy = {fy:.6g}")
+                         f"expected square zones (book 2.12, dx = dy); got dx = {dx:.6g}, dy = {dy:.6g}")
     if scene.resolution.nx < 3 or scene.resolution.ny < 2:
         raise SceneError(f"key 'resolution' = {scene.resolution.raw()!r}: expected nx >= 3 and ny >= 2")
-    fx = scene.effects
+    effects = scene.effects
     for name, a, b in (("viscosity", "nu", "eta"), ("heat_conduction", "D_T", "kappa")):
-        if name in fx and (fx[name][a] is None) == (fx[name][b] is None):
-            raise SceneError(f"key 'effects.{name}' = {fx[name].raw()!r}: expected exactly one of '{a}', '{b}'")
+        if name in effects and (effects[name][a] is None) == (effects[name][b] is None):
+            raise SceneError(f"key 'effects.{name}' = {effects[name].raw()!r}: expected exactly one of '{a}', '{b}'")
     dt = scene.time.dt
-    if isinstance(dt, str) and dt != "auto" or (not isinstance(dt, str) and not dt > 0):
+    if (isinstance(dt, str) and dt != "auto") or (not isinstance(dt, str) and not dt > 0):
         raise SceneError(f"key 'time.dt' = {dt!r}: expected 'auto' or a number > 0")
 
 
