@@ -161,7 +161,10 @@ def superadiabatic_nusselt(nu_raw: float, nums: dict) -> float:
 
 
 def run(scene, out_dir=None, progress=True, state=None) -> Result:
-    """Integrate the scene to t_end or to the steady state; `state` (a state vector) overrides the initial state."""
+    """Integrate the scene to t_end or to the steady state; `state` (a state vector) overrides the initial state.
+
+    The result also carries `.state` (the final state vector) and `.model` (for cross-checks and plots).
+    """
     model, y0, nums = build(scene)
     if state is not None:
         y0 = np.array(state, dtype=float)
