@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from spam.kernels import kernel
-from spam.neighbours import separation
+from spam.neighbours import separation, squared_distance
 
 #: particles per parallel work item: scratch vectors are allocated once per chunk, not once per particle
 CHUNK = 64
@@ -27,11 +27,7 @@ def density(x, mass, nb, count, kind, norm, h, periodic, length, rho):
         s = mass[i] * w0
         for k in range(count[i]):
             j = nb[i, k]
-            r2 = 0.0
-            for a in range(dim):
-                d = separation(x, i, j, a, periodic, length)
-                r2 += d * d
-            s += mass[j] * kernel(kind, norm, h, np.sqrt(r2))[0]
+            s += mass[j] * kernel(kind, norm, h, np.sqrt(squared_distance(x, i, j, dim, periodic, length)))[0]
         rho[i] = s
 
 
