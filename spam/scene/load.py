@@ -15,6 +15,7 @@ SOLVERS = {
     "spam": "spam.solver",
     "md": "spam.md",
     "fd": "continuum.fd.solver",
+    "fd1d": "continuum.fd.oned",
     "fe": "continuum.fe.solver",
 }
 
