@@ -100,7 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "or with --keys SOLVER list every key that solver accepts.")
     s.add_argument("scene", nargs="?", help="scene file to validate")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key (repeatable)")
-    s.add_argument("--keys", metavar="SOLVER", help="list the keys of solver spam, md, fd or fe")
+    s.add_argument("--keys", metavar="SOLVER", help="list the keys of a solver: spam, md, fd, fd1d or fe")
     s.set_defaults(func=cmd_scene)
 
     b = sub.add_parser("bench", help="throughput benchmarks (particle-updates/s, pairs/s, C ratio)",

@@ -40,14 +40,16 @@ def _plot(path, x, ys: dict, xlabel, ylabel, title):
 
 
 def figure_1_7(out: Path, quick: bool) -> list[dict]:
-    """Energy history of the 16-particle molecular dynamics with RK4, dt = 0.002, to t = 12 [book 1.9]."""
-    r = _run("book-1.9-molecular-dynamics.toml", ["output.every=10"], out, module=md)
+    """Energy history of the 16-particle molecular dynamics with RK4, dt = 0.002, to t = 12 [book 1.9];
+    quick: to t = 3."""
+    r = _run("book-1.9-molecular-dynamics.toml", ["output.every=10"] + (["time.t_end=3.0"] if quick else []), out,
+             module=md)
     t, E = np.array(r.series["time"]), np.array(r.series["total"])
     rows = [{"time": a, "total": b, "kinetic": c} for a, b, c in zip(t, E, r.series["kinetic"])]
     write_csv(out / "fig1.7-energy.csv", rows)
     _plot(out / "fig1.7-energy.png", t, {"total": (E, "-"), "kinetic": (r.series["kinetic"], "--")}, "t", "energy",
           "Book 1.9: 16-particle MD, RK4, dt = 0.002")
-    return [book_entry("total energy at t = 12", 16.0, E[-1], "RK4 keeps five digits (book 1.9)")]
+    return [book_entry(f"total energy at t = {t[-1]:.3g}", 16.0, E[-1], "RK4 keeps five digits to t = 12 (book 1.9)")]
 
 
 def figure_3_7(out: Path, quick: bool) -> list[dict]:
