@@ -17,13 +17,14 @@ from spam.kernels import KERNELS, kernel, normalisation
 from spam.model import boundaries_from_scene
 from spam.neighbours import CellList, separation, wrap
 from spam.threads import threads_for
-from spam.scene.schema import Key, SceneError, Table, positive
+from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
 from spam.effects import EFFECTS
 
 POTENTIALS = ("kernel", "polynomial")
 
 SCHEMA = {
-    **{k: v for k, v in spam_solver.SCHEMA.items() if k not in ("resolution", "effects", "material")},
+    **{k: v for k, v in spam_solver.SCHEMA.items() if k not in ("scene", "resolution", "effects", "material")},
+    "scene": scene_meta("md"),
     "material": {"mass": Key(float, 1.0, "particle mass", check=positive)},
     "potential": {
         "kind": Key(str, doc="pair potential", choices=POTENTIALS),

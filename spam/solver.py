@@ -16,7 +16,7 @@ from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
 from spam.rates import Rates
 from spam.result import Result, run_steps
-from spam.scene.schema import Key, SceneError, Table, non_negative, positive
+from spam.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
 
 _WALL = {
     "open": Key(bool, False, "no images on this side of a mirror axis (a free surface, e.g. an atmosphere's top)"),
@@ -26,15 +26,8 @@ _WALL = {
     "T": Key(float, 0.0, "wall temperature (static/dynamic rules)"),
 }
 
-META = {
-    "name": Key(str, doc="scene name"),
-    "solver": Key(str, doc="solver that runs this scene"),
-    "book_section": Key(str, "", "book section the scene reproduces"),
-    "description": Key(str, "", "what the scene is"),
-}
-
 SCHEMA = {
-    "scene": META,
+    "scene": scene_meta("spam"),
     "domain": {
         "dimension": Key(int, 2, "number of space dimensions", choices=(1, 2, 3)),
         "lower": Key(list, doc="lower corner of the box", item=float),

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from spam.result import Result, run_steps
-from spam.scene.schema import Key, SceneError, Table, in_range, non_negative, positive
+from spam.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 from spam.solids.plasticity import RULES
 from continuum.fe import forces
 from continuum.fe.contact import RigidDisc
@@ -52,12 +52,7 @@ EFFECTS = {
 }
 
 SCHEMA = {
-    "scene": {
-        "name": Key(str, doc="scene name"),
-        "solver": Key(str, doc="solver", choices=("fe",)),
-        "book_section": Key(str, "", "book section reproduced"),
-        "description": Key(str, "", "one line"),
-    },
+    "scene": scene_meta("fe"),
     "domain": {
         "dimension": Key(int, 2, "space dimension (plane strain)", choices=(2,)),
         "lower": Key(list, doc="[x0, y0] of the body's box", length=2, item=float),

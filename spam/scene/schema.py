@@ -77,6 +77,16 @@ def _all(v, pred) -> bool:
     return all(isinstance(x, (int, float)) and math.isfinite(x) and pred(x) for x in values)
 
 
+def scene_meta(*solvers: str) -> dict:
+    """The [scene] table every scene starts with: name, solver, book section, description."""
+    return {
+        "name": Key(str, doc="scene name"),
+        "solver": Key(str, doc="solver that runs this scene", choices=tuple(solvers)),
+        "book_section": Key(str, "", "book section the scene reproduces"),
+        "description": Key(str, "", "one-line description"),
+    }
+
+
 # ---- validated values ----------------------------------------------------------------------------------
 
 class Section:
