@@ -11,7 +11,7 @@ Definitions printed with the table:
   the neighbour build is part of the timed right-hand side but not counted as a pass;
 * C ratio = C time / our time per right-hand side on the same thread count (1 = as fast as C);
 * parallel efficiency = t(1 thread) / (2 t(2 threads));
-* memory = (peak resident set during one RK4 step - resident set before the state existed) / N;
+* memory = (peak resident set during one RK4 step - resident set before the state existed) / N, in a fresh process;
 * compile time = first call minus later calls, in a fresh process with an empty numba cache (cold) and again with
   that cache filled (cached).
 Every time is the best of several repeats (the machine is shared; best-of filters out other load).
@@ -125,17 +125,32 @@ def memory_per_particle(n_side: int) -> float:
     return (_status_kb("VmHWM") - before) * 1024.0 / len(y)
 
 
+def _fresh_python(code: str, **env) -> dict:
+    """Run `code` in a new interpreter (benchmarks/ on its path) and return the JSON it prints last."""
+    prelude = f"import json, sys\nsys.path.insert(0, {str(Path(__file__).resolve().parent)!r})\n"
+    run = subprocess.run([sys.executable, "-c", prelude + code], env=dict(os.environ, **env), capture_output=True,
+                         text=True, check=True)
+    return json.loads(run.stdout.strip().splitlines()[-1])
+
+
+def memory_in_fresh_process(n_side: int) -> float:
+    """`memory_per_particle` in a new process after a small warm-up run, with glibc's mmap threshold fixed at 64 kB
+    so that every array lives in its own mapping (freed arrays leave the RSS; new ones are not hidden in it)."""
+    code = ("import spam_throughput as b\n"
+            "b.memory_per_particle(12)\n"  # compile / load the cache and start the thread pool first
+            f"print(json.dumps(b.memory_per_particle({n_side})))")
+    return _fresh_python(code, MALLOC_MMAP_THRESHOLD_="65536")
+
+
 # ---- compile time ----------------------------------------------------------------------------------------
 
 _COMPILE_PROBE = """
-import json, sys, time
-sys.path.insert(0, {bench!r})
+import time
 t0 = time.perf_counter()
 import spam_throughput as b
 from spam.integrators import rk4
 from spam.solver import initial_state
-imported = time.perf_counter() - t0
-out = {{"import_s": imported}}
+out = {"import_s": time.perf_counter() - t0}
 for label, conduction in (("pressure", False), ("conduction", True)):
     y, model, rates = initial_state(b.scene(24, conduction))
     t0 = time.perf_counter(); rates.post_step(rk4(rates, y, 0.0, b.DT), b.DT); first = time.perf_counter() - t0
@@ -147,14 +162,8 @@ print(json.dumps(out))
 
 def compile_times() -> dict:
     """Numba compile time of one RK4 step (all passes), cold (empty cache) and from the filled on-disk cache."""
-    code = _COMPILE_PROBE.format(bench=str(Path(__file__).resolve().parent))
-    out = {}
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for state in ("cold", "cached"):
-            run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-            out[state] = json.loads(run.stdout.strip().splitlines()[-1])
-    return out
+        return {state: _fresh_python(_COMPILE_PROBE, NUMBA_CACHE_DIR=cache) for state in ("cold", "cached")}
 
 
 # ---- throughput ------------------------------------------------------------------------------------------
@@ -225,7 +234,7 @@ def run(args) -> list[dict]:
             reps = repeats if size < 1_000_000 else 2
             block = _measure(n_side, threads, reps, steps, conduction=False, with_c=True)
             numba.set_num_threads(configured)
-            block[0]["memory_B_per_particle"] = memory_per_particle(n_side)
+            block[0]["memory_B_per_particle"] = memory_in_fresh_process(n_side)
             rows += block
             rows += _measure(n_side, threads, reps, steps, conduction=True, with_c=False)
         numba.set_num_threads(configured)
