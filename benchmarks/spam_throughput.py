@@ -14,7 +14,8 @@ Definitions printed with the table:
 * memory = (peak resident set during one RK4 step - resident set before the state existed) / N, in a fresh process;
 * compile time = first call minus later calls, in a fresh process with an empty numba cache (cold) and again with
   that cache filled (cached).
-Every time is the best of several repeats (the machine is shared; best-of filters out other load).
+Every time is the best of several repeats, the cases timed round-robin within each repeat (the machine is shared;
+best-of filters out other load, round-robin spreads a change of load over all cases).
 """
 
 from __future__ import annotations
@@ -172,49 +173,59 @@ def _threads(wanted) -> list[int]:
     return sorted({t for t in (wanted or [1]) if 1 <= t <= numba.config.NUMBA_NUM_THREADS})
 
 
-def _measure(n_side: int, threads: list[int], repeats: int, steps: int, conduction: bool, with_c: bool):
-    """Rows for one lattice: ours per thread count (and the C reference on the same state)."""
+C_LABEL = "C reference (same passes)"
+#: pair passes per right-hand side: density and forces, plus the gradient pass with conduction
+PAIR_PASSES = {"spam pressure": 2, "spam pressure + heat conduction": 3, C_LABEL: 2}
+
+
+def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[dict]:
+    """Rows for one lattice: ours without and with heat conduction, and the C reference, per thread count.
+
+    The cases are timed round-robin (each repeat runs every case once) and the best of the repeats is kept, so that
+    a change of machine load during the run hits every case alike."""
     from spam.integrators import rk4
     from spam.solver import initial_state
 
-    y, model, rates = initial_state(scene(n_side, conduction))
+    y, model, rates = initial_state(scene(n_side))
+    _, _, rates_hc = initial_state(scene(n_side, conduction=True))  # the same lattice: the same state y
     n = len(y)
-    rates(y, 0.0)  # compile (or load from cache) and size the neighbour table outside the timing
-    fields = rates.evaluate(y, 0.0)
-    entries = int(fields["count"].sum())
-    pair_passes = 3 if conduction else 2
-    label = "spam pressure + heat conduction" if conduction else "spam pressure"
-    c_ref = spam_pairs.load(n, model.boundaries.lower, model.boundaries.length, model.h, model.norm) \
-        if with_c else None
-    rows, ours, theirs = [], {}, {}
-    for t in threads:
-        numba.set_num_threads(t)
-        rates(y, 0.0)
-        rhs = best_time(lambda: rates(y, 0.0), repeats)
-        build = best_time(lambda: rates.cells.build(rates.positions(y, 0.0), n), repeats)
-        step = best_time(lambda: rates.post_step(rk4(rates, y, 0.0, DT), DT), max(1, repeats // 2), steps)
-        ours[t] = rhs
-        row = {"benchmark": label, "N": n, "threads": t, "neighbours": round(entries / n, 2),
-               "rhs_ms": rhs * 1e3, "build_ms": build * 1e3, "rk4_step_ms": step * 1e3,
-               "particle_updates_per_s": n / rhs, "pair_interactions_per_s": entries * pair_passes / rhs}
-        if c_ref is not None:
-            c_ref.set_threads(t)
-            dy = np.empty_like(y)
-            c_ref.rhs(y, model.mass, dy)
-            theirs[t] = best_time(lambda: c_ref.rhs(y, model.mass, dy), repeats)
-            row["C_ratio"] = theirs[t] / rhs
-        rows.append(row)
-    if c_ref is not None:
-        x = rates.positions(y, 0.0)
+    c_ref = spam_pairs.load(n, model.boundaries.lower, model.boundaries.length, model.h, model.norm)
+    x, dy = rates.positions(y, 0.0), np.empty_like(y)
+
+    def ours(r):
+        return {"rhs": lambda: r(y, 0.0), "build": lambda: r.cells.build(r.positions(y, 0.0), n),
+                "rk4_step": lambda: r.post_step(rk4(r, y, 0.0, DT), DT)}
+
+    cases = {"spam pressure": ours(rates), "spam pressure + heat conduction": ours(rates_hc),
+             C_LABEL: {"rhs": lambda: c_ref.rhs(y, model.mass, dy), "build": lambda: c_ref.neighbours(x)}}
+    best = {}
+    for repeat in range(repeats + 1):  # repeat 0 warms up: compile or cache load, neighbour table sizes
         for t in threads:
+            numba.set_num_threads(t)
             c_ref.set_threads(t)
-            c_build = best_time(lambda: c_ref.neighbours(x), repeats)
-            rows.append({"benchmark": "C reference (same passes)", "N": n, "threads": t,
-                         "neighbours": round(entries / n, 2), "rhs_ms": theirs[t] * 1e3, "build_ms": c_build * 1e3,
-                         "particle_updates_per_s": n / theirs[t], "pair_interactions_per_s": 2 * entries / theirs[t]})
-    for times, first in ((ours, 0), (theirs, len(threads))):
-        if 1 in times and 2 in times:
-            rows[first + threads.index(2)]["parallel_efficiency"] = times[1] / (2.0 * times[2])
+            for label, timed in cases.items():
+                for quantity, fn in timed.items():
+                    calls = steps if quantity == "rk4_step" else 1
+                    start = time.perf_counter()
+                    for _ in range(calls):
+                        fn()
+                    seconds = (time.perf_counter() - start) / calls
+                    if repeat:
+                        key = (label, t, quantity)
+                        best[key] = min(best.get(key, float("inf")), seconds)
+    neighbours = float(rates.cells.count.mean())
+    rows = []
+    for label, timed in cases.items():
+        for t in threads:
+            rhs = best[(label, t, "rhs")]
+            row = {"benchmark": label, "N": n, "threads": t, "neighbours": round(neighbours, 2),
+                   "rhs_ms": rhs * 1e3, "build_ms": best[(label, t, "build")] * 1e3,
+                   "rk4_step_ms": best[(label, t, "rk4_step")] * 1e3 if "rk4_step" in timed else "",
+                   "particle_updates_per_s": n / rhs, "pair_interactions_per_s": n * neighbours * PAIR_PASSES[label] / rhs,
+                   "C_ratio": best[(C_LABEL, t, "rhs")] / rhs if label != C_LABEL else ""}
+            if t == 2 and 1 in threads:
+                row["parallel_efficiency"] = best[(label, 1, "rhs")] / (2.0 * rhs)
+            rows.append(row)
     return rows
 
 
@@ -231,13 +242,9 @@ def run(args) -> list[dict]:
         for size in sizes:
             n_side = int(round(np.sqrt(size)))
             steps = args.steps or max(1, 100_000 // size)
-            reps = repeats if size < 1_000_000 else 2
-            block = _measure(n_side, threads, reps, steps, conduction=False, with_c=True)
-            numba.set_num_threads(configured)
+            block = _measure(n_side, threads, repeats if size < 1_000_000 else 3, steps)
             block[0]["memory_B_per_particle"] = memory_in_fresh_process(n_side)
             rows += block
-            rows += _measure(n_side, threads, reps, steps, conduction=True, with_c=False)
-        numba.set_num_threads(configured)
         compiled = compile_times()
     finally:
         numba.set_num_threads(configured)
