@@ -65,12 +65,12 @@ def wrap(x, lower, periodic, length):
     return out
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, parallel=True)
 def _bin(x, lower, cell_size, ncell):
     """Cell of every point, row-major over the cell grid (points beyond the grid go to its edge cells)."""
     m, dim = x.shape
     cell = np.empty(m, dtype=np.int64)
-    for p in range(m):
+    for p in numba.prange(m):
         c = 0
         for a in range(dim):
             k = int((x[p, a] - lower[a]) / cell_size[a])
@@ -132,7 +132,7 @@ def _adjacent_cells(ncell, offsets, periodic):
 
 
 @numba.njit(cache=True, parallel=True)
-def _fill(x, n_query, h, cell, start, order, adjacent, periodic, length, neighbours, count):
+def _fill(x, n_query, h, start, order, adjacent, periodic, length, neighbours, count):
     """Rows of the neighbour table, cell by cell: the candidates of a cell's points are the points of its
     adjacent cells, read from a cell-ordered copy of the positions (contiguous, cache-friendly)."""
     m, dim = x.shape
@@ -209,7 +209,7 @@ class CellList:
             self.neighbours = np.zeros((n_query, self.neighbours.shape[1]), dtype=np.int32)
             self.count = np.zeros(n_query, dtype=np.int32)
         while True:
-            overflow = _fill(x, n_query, self.h, cell, start, order, adjacent, self.periodic, self.length,
+            overflow = _fill(x, n_query, self.h, start, order, adjacent, self.periodic, self.length,
                              self.neighbours, self.count)
             if overflow == 0:
                 break
