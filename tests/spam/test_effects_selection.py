@@ -36,3 +36,15 @@ def test_unlisted_conduction_changes_nothing():
     # uniform e = 1 initially, but compression heating creates gradients, so conduction does act:
     assert np.abs(a.state - b.state).max() > 0
     assert a.counters["passes"].get("gradients", 0) == 0
+
+
+def test_xsph_moves_particles_with_the_averaged_velocity():
+    """r_dot = v + sum_j (m_ij/rho_ij)(v_j - v_i) w_ij [book 8.4]: the correction is antisymmetric, so the
+    mass-weighted position rate equals the momentum exactly, while individual rates differ from v."""
+    from spam.solver import initial_state
+
+    y, _, rates = initial_state(scene_from(fluid(n=8, effects={"pressure": {}, "xsph": {}})))
+    dy = rates(y, 0.0)
+    v = y[:, 2:4]
+    assert np.abs(dy[:, :2] - v).max() > 1e-3
+    assert np.allclose(dy[:, :2].sum(axis=0), v.sum(axis=0), rtol=0, atol=1e-13)
