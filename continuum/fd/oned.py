@@ -11,15 +11,10 @@ import numpy as np
 
 from continuum.fd import heat1d, sound1d
 from spam.result import Result
-from spam.scene.schema import Key, SceneError, Table, positive
+from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
 
 SCHEMA = {
-    "scene": {
-        "name": Key(str, doc="scene name"),
-        "solver": Key(str, doc="solver", choices=("fd1d",)),
-        "book_section": Key(str, "", "book section"),
-        "description": Key(str, "", "one-line description"),
-    },
+    "scene": scene_meta("fd1d"),
     "domain": {
         "dimension": Key(int, 1, "space dimension", choices=(1,)),
         "lower": Key(list, [-5.0], "left end", length=1, item=float),

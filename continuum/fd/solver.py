@@ -14,7 +14,7 @@ from continuum.fd.model import BUDGET, C_P, C_V, Model
 from continuum.fd.rk4 import rk4_step
 from continuum.fd.steady import SteadyStateDetector
 from spam.result import Result, run_steps
-from spam.scene.schema import Key, SceneError, Table, in_range, non_negative, positive
+from spam.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 
 _WALL = {
     "velocity": Key(str, "no_slip", "velocity condition on the wall", choices=("no_slip",)),
@@ -22,12 +22,7 @@ _WALL = {
 }
 
 SCHEMA = {
-    "scene": {
-        "name": Key(str, doc="scene name"),
-        "solver": Key(str, doc="solver", choices=("fd",)),
-        "book_section": Key(str, "", "book section the scene comes from"),
-        "description": Key(str, "", "one-line description"),
-    },
+    "scene": scene_meta("fd"),
     "domain": {
         "dimension": Key(int, 2, "space dimension", choices=(2,)),
         "lower": Key(list, [0.0, 0.0], "lower-left corner [x0, y0]", length=2, item=float),
@@ -88,10 +83,6 @@ SCHEMA = {
         },
     }, doc="physical terms; a term not listed is not computed"),
 }
-
-
-class _Steady(Exception):
-    """Raised by the step function once the steady state has been recorded (stops run_steps early)."""
 
 
 def check(scene) -> None:
@@ -184,8 +175,6 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
                                    tm.steady_window)
 
     def advance():
-        if detector.reached_at is not None and tm.stop_at_steady:
-            raise _Steady
         clock["y"] = rk4_step(model.rates, clock["y"], clock["t"], dt)
         clock["step"] += 1
         clock["t"] = clock["step"] * dt
@@ -216,13 +205,10 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     def save(step, tag, st):
         _snapshot(result, model, st["y"], st["t"], step, tag)
 
-    try:
-        run_steps(result, n_steps, advance, observe, health, lambda: {"y": clock["y"].copy(), "t": clock["t"]},
-                  save, observe_every=observe_every, snapshot_every=snapshot_every, clock=lambda: clock["t"],
-                  progress=progress, label=f"fd {scene.name}")
-    except _Steady:
-        _snapshot(result, model, clock["y"], clock["t"], clock["step"], None)
-        result.status = "steady"
+    run_steps(result, n_steps, advance, observe, health, lambda: {"y": clock["y"].copy(), "t": clock["t"]},
+              save, observe_every=observe_every, snapshot_every=snapshot_every, clock=lambda: clock["t"],
+              progress=progress, label=f"fd {scene.name}",
+              stop=lambda: "steady" if detector.reached_at is not None and tm.stop_at_steady else None)
     result.final = _final(result, nums, detector, clock, model, dt)
     result.state = clock["y"]
     result.model = model

@@ -21,6 +21,7 @@ def run_steps(
     clock: Callable[[], float] | None = None,
     progress: bool = True,
     label: str = "",
+    stop: Callable[[], str | None] | None = None,
 ) -> Result:
     """Advance `n_steps`, recording `observe()` every `observe_every` steps and calling
     `save(step, tag, state())` every `snapshot_every` steps (0: first and last only).
@@ -28,7 +29,8 @@ def run_steps(
     `health()` returns None or a description of what went wrong (checked at every observation); then the
     last healthy `state()` is saved with tag 'last_good', the result is written with status 'blown-up' and
     SimulationError says where and when.
-    Ctrl-C writes everything finished so far (status 'interrupted') before re-raising.
+    Ctrl-C writes everything finished so far (status 'interrupted') before re-raising. `stop()`, asked after
+    every observation, may end the run early by returning its final status (for example 'steady').
     """
     from tqdm import tqdm
 
@@ -61,6 +63,11 @@ def run_steps(
                     )
                 result.record({"step": step, **observe()})
                 good = (step, state())
+                early = stop() if stop is not None else None
+                if early:
+                    save(step, None, good[1])
+                    result.status = early
+                    return result
             if snapshot_every and step % snapshot_every == 0 and step != n_steps:
                 save(step, None, state())
         save(n_steps, None, state())
