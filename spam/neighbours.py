@@ -13,6 +13,8 @@ import itertools
 import numba
 import numpy as np
 
+from spam.result.result import SimulationError
+
 
 @numba.njit(cache=True, inline="always")
 def image(d, periodic, length):
@@ -196,11 +198,16 @@ class CellList:
             if not self.periodic[a]:  # open or mirrored direction: cover every point, ghosts included
                 lower[a] = x[:, a].min()
                 extent[a] = max(x[:, a].max() - lower[a], self.h)
-        ncell = np.maximum((extent / self.h).astype(np.int64), 1)
+        ncell = np.maximum(np.floor(np.minimum(extent / self.h, 2.0**40)).astype(np.int64), 1)
+        while ncell.prod() > 4 * x.shape[0] + 64:  # a sparse cloud: fewer, larger cells are as correct
+            ncell[np.argmax(ncell)] = max(ncell.max() // 2, 1)
         return lower, extent / ncell, ncell
 
     def build(self, x: np.ndarray, n_query: int):
         """Neighbour table for points x[:n_query] among all of x (periodic coordinates already wrapped)."""
+        if not np.isfinite(x).all():
+            bad = int(np.flatnonzero(~np.isfinite(x).all(axis=1))[0])
+            raise SimulationError(f"non-finite position of point {bad}: {x[bad].tolist()}")
         lower, cell_size, ncell = self._grid(x)
         cell = _bin(x, lower, cell_size, ncell)
         order, start = _counting_sort(cell, int(np.prod(ncell)))
