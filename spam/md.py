@@ -15,7 +15,7 @@ import numpy as np
 from spam import solver as spam_solver
 from spam.kernels import KERNELS, kernel, normalisation
 from spam.model import boundaries_from_scene
-from spam.neighbours import CellList, separation, wrap
+from spam.neighbours import CellList, pair_vector, wrap
 from spam.threads import threads_for
 from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
 from spam.effects import EFFECTS
@@ -50,10 +50,7 @@ def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, n
             virial[i, :, :] = 0.0
         for k in range(count[i]):
             j = nb[i, k]
-            r2 = 0.0
-            for a in range(dim):
-                dx[a] = separation(x, i, j, a, periodic, length)
-                r2 += dx[a] * dx[a]
+            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
             if kind == 0:
                 w, dw_r, _ = kernel(kkind, norm, h, np.sqrt(r2))
                 phi, minus_dphi_r = eps * w, -eps * dw_r

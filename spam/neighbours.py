@@ -38,6 +38,16 @@ def separation(x, i, j, a, periodic, length):
 
 
 @numba.njit(cache=True, inline="always")
+def pair_vector(x, i, j, dim, periodic, length, dx):
+    """Fill dx with x_i - x_j (nearest images) and return |x_i - x_j|^2."""
+    r2 = 0.0
+    for a in range(dim):
+        dx[a] = separation(x, i, j, a, periodic, length)
+        r2 += dx[a] * dx[a]
+    return r2
+
+
+@numba.njit(cache=True, inline="always")
 def squared_distance(x, i, j, dim, periodic, length):
     """|x_i - x_j|^2 with nearest images; 2D unrolled (twice as fast as the loop), same sum in the same order."""
     if dim == 2:

@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from spam.kernels import kernel
-from spam.neighbours import separation, squared_distance
+from spam.neighbours import pair_vector, separation, squared_distance
 
 #: particles per parallel work item: scratch vectors are allocated once per chunk, not once per particle
 CHUNK = 64
@@ -56,10 +56,7 @@ def gradients(x, v, T, rho, mass, nb, count, kind, norm, h, periodic, length, sh
             rdot = 0.0
             for k in range(count[i]):
                 j = nb[i, k]
-                r2 = 0.0
-                for a in range(dim):
-                    dx[a] = separation(x, i, j, a, periodic, length)
-                    r2 += dx[a] * dx[a]
+                r2 = pair_vector(x, i, j, dim, periodic, length, dx)
                 w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
                 if need_dv:
                     for a in range(dim):
@@ -129,10 +126,7 @@ def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h,
             emirror = 0.0
             for k in range(count[i]):
                 j = nb[i, k]
-                r2 = 0.0
-                for a in range(dim):
-                    dx[a] = separation(x, i, j, a, periodic, length)
-                    r2 += dx[a] * dx[a]
+                r2 = pair_vector(x, i, j, dim, periodic, length, dx)
                 r = np.sqrt(r2)
                 w, dw_r, _ = kernel(kind, norm, h, r)
                 for a in range(dim):
