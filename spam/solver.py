@@ -334,7 +334,15 @@ def table(result) -> list[dict]:
                 "rho_min", "rho_max", "neighbours"):
         if key in s:
             rows.append({"quantity": key, "initial": s[key][0], "final": s[key][-1]})
-    if "total" in s and s["total"][0]:
+    scene = result.scene
+    sheared = scene is not None and "boundaries" in scene and scene.boundaries.y == "sheared"
+    if sheared and "P_xy" in s:  # driven: the energy gain is the work of the shear [book 5.9]
+        b = scene.boundaries
+        volume = float(np.prod(np.subtract(scene.domain.upper, scene.domain.lower)))
+        work = -b.shear_rate * volume * np.trapezoid(s["P_xy"], s["time"])
+        rows.append({"quantity": "shear work -eps_dot V int P_xy dt", "initial": 0.0, "final": work})
+        rows.append({"quantity": "energy change", "initial": 0.0, "final": s["total"][-1] - s["total"][0]})
+    elif "total" in s and s["total"][0]:
         rows.append({"quantity": "relative energy drift", "initial": 0.0,
                      "final": (s["total"][-1] - s["total"][0]) / abs(s["total"][0])})
     rows.append({"quantity": "particle-updates per second", "initial": "",
