@@ -232,7 +232,7 @@ def reflect_walls(x, v, axes, lower, upper):
 
 
 @numba.njit(cache=True)
-def bounce_off_mirrors(x, v, axes, positions, lower_side, v_scales, v_shifts, specular):
+def bounce_off_mirrors(x, v, axes, positions, lower_side, v_shifts, specular):
     """A particle that crossed a mirror during the step changes place with its image: reflected position, and
     the normal velocity reversed (free slip) or v -> 2U - v (no-slip walls), which keeps the kinetic energy
     of a resting wall [book 5.4; SPEC A.14.6]."""
@@ -297,8 +297,7 @@ class Ghosts:
     def bounce(self, x: np.ndarray, v: np.ndarray):
         """Put particles that crossed a mirror back inside (in place)."""
         if self.axes.size and not self.b.sheared:
-            bounce_off_mirrors(x, v, self.axes, self.positions, self.lower_side, self.v_scales, self.v_shifts,
-                               self.specular)
+            bounce_off_mirrors(x, v, self.axes, self.positions, self.lower_side, self.v_shifts, self.specular)
 
     # value extension to the images --------------------------------------------------------------
     def scalar(self, values: np.ndarray) -> np.ndarray:

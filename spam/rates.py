@@ -50,7 +50,6 @@ class Rates:
         self.tensor = "viscosity" in self.has
         self.calls = Counter()  # pass name -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
-        self.last = {}
 
     # -- boundaries --------------------------------------------------------------------------------
     def positions(self, y: np.ndarray, t: float) -> np.ndarray:

@@ -1,7 +1,6 @@
 """Small in-memory scenes for tests: a dict in, a validated Scene out (through the same loader as files)."""
 
 import tempfile
-import tomllib  # noqa: F401  (documentation: scenes are TOML)
 from pathlib import Path
 
 from spam.scene import load_scene
