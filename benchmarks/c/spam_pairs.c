@@ -47,6 +47,15 @@ static inline void lucy(double norm, double h, double r, double *w, double *dw_r
     *dw_r = norm * (-12.0 * u * u / (h * h));
 }
 
+/* Separation (dx, dy) of i and j by nearest image, and Lucy's w and w'/r at their distance. */
+static inline void pair(const double *x, int64_t i, int64_t j, double norm, double h, const double *length,
+                        double *dx, double *dy, double *w, double *dw_r)
+{
+    *dx = nearest_image(x[2 * i] - x[2 * j], length[0]);
+    *dy = nearest_image(x[2 * i + 1] - x[2 * j + 1], length[1]);
+    lucy(norm, h, sqrt(*dx * *dx + *dy * *dy), w, dw_r);
+}
+
 /* Map x (n x 2, row-major) into [lower, lower + length) along both axes; result in out. */
 void spam_wrap(int64_t n, const double *x, const double *lower, const double *length, double *out)
 {
@@ -156,10 +165,8 @@ void spam_density(int64_t n, const double *x, const double *mass, const int32_t 
         const int32_t *row = nb + i * capacity;
         for (int32_t k = 0; k < count[i]; k++) {
             int64_t j = row[k];
-            double dx = nearest_image(x[2 * i] - x[2 * j], length[0]);
-            double dy = nearest_image(x[2 * i + 1] - x[2 * j + 1], length[1]);
-            double w, dw_r;
-            lucy(norm, h, sqrt(dx * dx + dy * dy), &w, &dw_r);
+            double dx, dy, w, dw_r;
+            pair(x, i, j, norm, h, length, &dx, &dy, &w, &dw_r);
             s += mass[j] * w;
         }
         rho[i] = s;
@@ -186,10 +193,8 @@ void spam_forces(int64_t n, const double *x, const double *v, const double *mass
         const int32_t *row = nb + i * capacity;
         for (int32_t k = 0; k < count[i]; k++) {
             int64_t j = row[k];
-            double dx = nearest_image(x[2 * i] - x[2 * j], length[0]);
-            double dy = nearest_image(x[2 * i + 1] - x[2 * j + 1], length[1]);
-            double w, dw_r;
-            lucy(norm, h, sqrt(dx * dx + dy * dy), &w, &dw_r);
+            double dx, dy, w, dw_r;
+            pair(x, i, j, norm, h, length, &dx, &dy, &w, &dw_r);
             double gx = dw_r * dx, gy = dw_r * dy;
             double s_pair = s[i] + s[j];
             ax += mass[j] * (s_pair * gx);

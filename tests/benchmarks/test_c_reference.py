@@ -34,10 +34,8 @@ def lattice():
 @pytest.fixture(scope="module")
 def c_reference(lattice):
     y, lower, length = lattice
-    try:
-        return spam_pairs.load(len(y), lower, length, H, normalisation(LUCY, 2, H))
-    except spam_pairs.CompilerMissing as exc:
-        pytest.skip(f"C reference not built: {exc}")
+    # every machine of this project has a C compiler; without one this fails with CompilerMissing
+    return spam_pairs.load(len(y), lower, length, H, normalisation(LUCY, 2, H))
 
 
 def _spam(y, lower, length):
