@@ -78,6 +78,22 @@ def cmd_reproduce(args) -> int:
     return 0
 
 
+def cmd_compare(args) -> int:
+    from comparisons import rayleigh_benard as rb
+
+    _threads(args.threads)
+    if args.quick:
+        runs = [(N, h) for N in (args.N or [450, 1250]) for h in (args.h or [3.0])]
+        t_book, grid_nx = args.t_end or 100.0, args.grid or 100
+    else:
+        runs = rb.runs_of(args.sweep, args.N, args.h)
+        t_book, grid_nx = args.t_end or (1000.0 if args.start_from == "grid" else 10000.0), args.grid or 100
+    out = Path(args.out or Path("runs") / f"compare-{args.problem}")
+    rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
+               progress=not args.quiet)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="spamcv",
@@ -114,6 +130,34 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--only", nargs="+", choices=["spam", "fd", "fe"], help="run only these suites")
     b.add_argument("--json", metavar="PATH", help="also write the rows as JSON")
     b.set_defaults(func=cmd_bench)
+
+    c = sub.add_parser("compare", help="SPAM against a continuum solver on one problem: error tables, orders, cost",
+                       description="Run the grid (finite-difference) reference and SPAM at a list of N and h/dx on "
+                                   "the book 5.10 Rayleigh-Benard problem (book scaling: unit spacing, H = "
+                                   "sqrt(N/2), g = 1/H, nu = D_T = H/200), interpolate SPAM onto the grid and report "
+                                   "KE, field and Nusselt errors, observed orders, wall time and throughput.")
+    c.add_argument("problem", choices=["rayleigh-benard"], help="the comparison to run")
+    c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")
+    c.add_argument("--h", type=float, nargs="+", help="smoothing lengths h/dx (default: those of the sweep)")
+    c.add_argument("--sweep", choices=["N", "h", "joint"], default="N",
+                   help="N: N = 1250, 5000, 20000 at h/dx = 3; h: h/dx = 2, 2.5, 3, 4 at N = 5000; joint: N as in "
+                        "the N sweep with h/dx = 3 (N/5000)^(1/4), neighbours ~ N^(1/2) (default N)")
+    c.add_argument("--walls", nargs="+", choices=["dynamic", "static", "fixed"], default=["dynamic"],
+                   help="wall treatments of book Fig. 5.11 (default dynamic)")
+    c.add_argument("--sides", choices=["rigid", "periodic"], default="rigid",
+                   help="side boundaries, the same for SPAM and grid (default rigid: no-slip insulated)")
+    c.add_argument("--start-from", choices=["grid", "rest"], default="grid",
+                   help="particles start from the grid's steady state (default) or from the book's initial rolls")
+    c.add_argument("--t-end", type=float, default=0.0,
+                   help="run length in book time units (H = 50); default 1000 from the grid, 10000 from rest")
+    c.add_argument("--dt", type=float, default=0.2, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
+    c.add_argument("--grid", type=int, default=0, help="grid zones across the reference (default 100: 100 x 50)")
+    c.add_argument("--quick", action="store_true", help="N = 450 and 1250 for 100 book time units (about a minute)")
+    c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
+    c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
+    c.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    c.add_argument("--quiet", action="store_true", help="no progress bars")
+    c.set_defaults(func=cmd_compare)
 
     f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
                        description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "

@@ -54,3 +54,10 @@ def write_json(path, obj):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(obj, indent=1, default=float))
+
+
+def git_revision() -> str:
+    """The code version every CSV/JSON row carries."""
+    from spam.result.provenance import code_version
+
+    return code_version()

@@ -1,4 +1,9 @@
-"""Boundaries: periodic, sheared periodic [book 5.9], reflecting walls [book 5.2], mirror images [book 5.4, 5.10].
+"""Boundaries: periodic, sheared periodic [book 5.9], reflecting walls [book 5.2], mirror images [book 5.4, 5.10],
+fixed wall particles [book 5.10, Fig. 5.11].
+
+Fixed walls are layers of particles outside the wall that hold the wall's velocity and temperature and never move
+(the solver adds them at the end of the state; `Model.frozen` counts them). They are ordinary particles for
+every pass (summed density, gradients, pressure), so no rule here is needed for them.
 
 Mirror and sheared-periodic boundaries work through ghosts: image points that take part in every pair sum as
 ordinary neighbours j but are never integrated. Each ghost has a twin (the real particle it images), a
@@ -30,7 +35,7 @@ import numba
 import numpy as np
 
 AXES = "xyz"
-KINDS = ("periodic", "sheared", "mirror", "reflecting", "open")
+KINDS = ("periodic", "sheared", "mirror", "fixed", "reflecting", "open")
 VELOCITY_RULES = ("free_slip", "no_slip", "static", "dynamic")
 TEMPERATURE_RULES = ("insulated", "static", "dynamic")
 
@@ -90,6 +95,21 @@ class Boundaries:
     @property
     def sheared(self) -> bool:
         return "sheared" in self.kinds
+
+    def boundary_class(self, X: np.ndarray, n_mobile: int, n_real: int) -> np.ndarray:
+        """Per point of X (moving particles, fixed wall particles, images): -1 for a moving particle, else the
+        wall it stands for, 2 a + (0 lower, 1 upper) along the last wall axis a on which it lies outside the box
+        (a corner image counts for the y wall). Sheared-periodic images are -1: they are fluid, not wall."""
+        source = np.full(X.shape[0], -1, dtype=np.int64)
+        if self.sheared:
+            return source
+        boundary = np.zeros(X.shape[0], dtype=np.bool_)
+        boundary[n_mobile:] = True
+        for a, kind in enumerate(self.kinds):
+            if kind in ("mirror", "fixed"):
+                below, above = boundary & (X[:, a] < self.lower[a]), boundary & (X[:, a] > self.upper[a])
+                source[below], source[above] = 2 * a, 2 * a + 1
+        return source
 
     @property
     def has_ghosts(self) -> bool:

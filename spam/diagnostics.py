@@ -9,10 +9,14 @@ def diagnostics(model, fields: dict) -> dict:
     """Global quantities from the per-particle fields of `Rates.evaluate(..., with_energies=True)`.
 
     In a periodic or sheared box the pressure tensor is P V = sum_i m_i v_i v_i + 1/2 sum_ij r_ij F_ij
-    (peculiar velocities; the pair virial includes every SPAM pair force, stress and core alike).
+    (peculiar velocities; the pair virial includes every SPAM pair force, stress and core alike). Sums run
+    over the moving particles (fixed wall particles are boundary, not fluid). With walls, `heat_<wall>` and
+    `work_<wall>` are the rates at which each wall heats the fluid and works on it [book 5.10]; with gravity
+    the total energy (gravitational included) changes by exactly their sum.
     """
-    m = model.mass
-    x, v = fields["x"], fields["v"]
+    n = model.n_mobile
+    m = model.mass[:n]
+    x, v = fields["x"][:n], fields["v"][:n]
     b = model.boundaries
     D = model.dim
     out = {"mass": float(m.sum())}
@@ -23,17 +27,22 @@ def diagnostics(model, fields: dict) -> dict:
         r = x - 0.5 * (b.lower + b.upper)
         out["angular_momentum"] = float((m * (r[:, 0] * v[:, 1] - r[:, 1] * v[:, 0])).sum())
     kinetic = 0.5 * float((m * (v * v).sum(axis=1)).sum())
-    internal = float((m * fields["e"]).sum())
+    internal = float((m * fields["e"][:n]).sum())
     gravitational = -float((m[:, None] * x * model.gravity).sum()) if model.gravity is not None else 0.0
     core = float(fields["core_energy"].sum()) if fields["core_energy"].size else 0.0
     mirror = float(fields["mirror_energy"].sum()) if fields["mirror_energy"].size else 0.0
     out.update(kinetic=kinetic, internal=internal, gravitational=gravitational, core=core, mirror=mirror,
                total=kinetic + internal + gravitational + core + mirror)
-    out["neighbours"] = float(fields["count"].mean())
+    if "boundary_heat" in fields:
+        for c, (heat, work) in enumerate(zip(fields["boundary_heat"], fields["boundary_work"])):
+            if b.kinds[c // 2] in ("mirror", "fixed"):
+                wall = f"{'xyz'[c // 2]}_{('lower', 'upper')[c % 2]}"
+                out[f"heat_{wall}"], out[f"work_{wall}"] = float(heat), float(work)
+    out["neighbours"] = float(fields["count"][:n].mean())
     if "rho" in fields:
-        out.update(rho_min=float(fields["rho"].min()), rho_max=float(fields["rho"].max()))
+        out.update(rho_min=float(fields["rho"][:n].min()), rho_max=float(fields["rho"][:n].max()))
     if "T" in fields:
-        out["T_mean"] = float(fields["T"].mean())
+        out["T_mean"] = float(fields["T"][:n].mean())
     if all(k in ("periodic", "sheared") for k in b.kinds):
         volume = float(np.prod(b.length))
         P = (np.einsum("i,ia,ib->ab", m, v, v) + fields["virial"].sum(axis=0)) / volume
@@ -61,3 +70,19 @@ def health(fields: dict) -> str | None:
             i = int(np.flatnonzero(bad)[0])
             return f"temperature {float(fields['T'][i]):.6g} at particle {i} (position {fields['x'][i].tolist()})"
     return None
+
+
+def energy_budget(series: dict) -> dict:
+    """The walled fluid's energy account from a run's time series [book 5.10]: heat and work of each wall,
+    integrated in time (trapezoids over the observed samples), against the change of the total energy
+    (kinetic + internal + gravitational). The residual is the quadrature's error plus any unaccounted term."""
+    t = np.asarray(series["time"])
+    out = {}
+    for key in series:
+        if key.startswith(("heat_", "work_")):
+            out[key] = float(np.trapezoid(series[key], t))
+    out["gravity_work"] = -(series["gravitational"][-1] - series["gravitational"][0])
+    out["energy_change"] = series["total"][-1] - series["total"][0]
+    exchanged = sum(v for k, v in out.items() if k.startswith(("heat_", "work_")))
+    out["residual"] = out["energy_change"] - exchanged
+    return out

@@ -40,11 +40,16 @@ class Model:
     av_form: str = ""
     av_linear: float = 0.0
     av_quadratic: float = 0.0
+    frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     extra: dict = field(default_factory=dict)
 
     @property
     def n(self) -> int:
         return self.mass.size
+
+    @property
+    def n_mobile(self) -> int:
+        return self.mass.size - self.frozen
 
     @property
     def evolves_energy(self) -> bool:
@@ -80,7 +85,7 @@ def boundaries_from_scene(scene) -> Boundaries:
     return Boundaries(kinds=kinds, lower=lower, upper=upper, walls=tuple(walls), shear_rate=b.shear_rate)
 
 
-def model_from_scene(scene, n_particles: int) -> Model:
+def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     dim = scene.domain.dimension
     res, mat, eff = scene.resolution, scene.material, scene.effects
     kind, params = eos.eos_parameters(mat.eos, dim, B0=mat.B0, rho0=mat.rho0, n=mat.n, m=mat.m,
@@ -91,7 +96,7 @@ def model_from_scene(scene, n_particles: int) -> Model:
         dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
         mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
         boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
-        needs=frozenset(needed_fields(listed, av.form if av else None)),
+        needs=frozenset(needed_fields(listed, av.form if av else None)), frozen=frozen,
     )
     if "viscosity" in eff:
         m.eta, m.nu = eff.viscosity.eta, eff.viscosity.nu

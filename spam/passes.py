@@ -228,3 +228,55 @@ def _isotropic_forces_2d(x, v, mass, s_iso, q, nb, count, kind, norm, h, periodi
         acc[i, 1] = a_y
         if energy:
             e_dot[i] = edot
+
+
+@numba.njit(cache=True, parallel=True)
+def boundary_exchange(x, v, mass, s_iso, s_tensor, q, nb, count, kind, norm, h, periodic, length, source,
+                      heat, work):
+    """Energy that boundary points (mirror images, fixed wall particles) pass to the moving particles, per
+    boundary class c = source[j] >= 0 (source[j] < 0: an ordinary particle) [book 5.10 energy budget]:
+
+    heat[i, c] = -m_i sum_{j in c} m_j [(Q/rho^2)_i + (Q/rho^2)_j] . grad_i w_ij
+    work[i, c] =  m_i sum_{j in c} m_j [v_i . (sigma_i/rho_i^2 + sigma_j/rho_j^2) . grad_i w_ij
+                                         + 1/2 (sigma_i/rho_i^2 + sigma_j/rho_j^2) : (v_j - v_i) grad_i w_ij]
+
+    These are the pair terms of `forces` that particle-particle pairs cancel exactly, so the total energy
+    changes by the sum over classes of heat + work (plus the work of body forces). Stress and heat flux only:
+    the pair artificial viscosity and the core potential are not boundary terms of any shipped scene.
+    """
+    n, n_class = heat.shape
+    dim = x.shape[1]
+    tensor = s_tensor.size > 0
+    has_heat = q.size > 0
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        grad = np.empty(dim)
+        for c in range(n_class):
+            heat[i, c] = 0.0
+            work[i, c] = 0.0
+        if source[i] >= 0:
+            continue
+        for k in range(count[i]):
+            j = nb[i, k]
+            c = source[j]
+            if c < 0:
+                continue
+            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
+            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+            for a in range(dim):
+                grad[a] = dw_r * dx[a]
+            p = 0.0
+            for a in range(dim):
+                force_a = 0.0
+                for b in range(dim):
+                    s_ab = (s_tensor[i, a, b] + s_tensor[j, a, b]) if tensor else \
+                        ((s_iso[i] + s_iso[j]) if a == b else 0.0)
+                    force_a += s_ab * grad[b]
+                    p += 0.5 * s_ab * (v[j, a] - v[i, a]) * grad[b]
+                p += v[i, a] * force_a
+            work[i, c] += mass[i] * mass[j] * p
+            if has_heat:
+                qq = 0.0
+                for a in range(dim):
+                    qq += (q[i, a] + q[j, a]) * grad[a]
+                heat[i, c] -= mass[i] * mass[j] * qq

@@ -27,6 +27,9 @@ EMPTY1 = np.zeros(0)
 EMPTY2 = np.zeros((0, 0))
 EMPTY3 = np.zeros((0, 0, 0))
 
+#: fixed wall particles fill this many smoothing lengths beyond the wall (the solver's layers are 2 h thick)
+FIXED_LAYER_REACH = 3.0
+
 
 class Rates:
     """f(y, t) for one model; also the per-particle fields behind the diagnostics (`fields`)."""
@@ -41,7 +44,10 @@ class Rates:
         self.periodic = b.periodic
         self.any_periodic = bool(self.periodic.any())
         self.length = np.where(self.periodic, b.length, 1.0)
-        self.cells = CellList(D, model.h, b.lower, b.upper, self.periodic)
+        fixed = np.array([k == "fixed" for k in b.kinds])
+        reach = np.where(fixed, FIXED_LAYER_REACH * model.h, 0.0)  # room for the fixed wall particles
+        self.cells = CellList(D, model.h, b.lower - reach, b.upper + reach, self.periodic)
+        self.walled = any(k in ("mirror", "fixed") for k in b.kinds) and not b.sheared
         self.ghosts = Ghosts(b, model.h) if b.has_ghosts else None
         self.shear_rate = b.shear_rate if b.sheared else 0.0
         self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
@@ -201,8 +207,16 @@ class Rates:
             dy[:, self.col_e] = e_dot
         if self.col_rho >= 0:
             dy[:, self.col_rho] = rho_dot
+        if m.frozen:  # fixed wall particles keep their place and their wall values
+            dy[N - m.frozen:] = 0.0
         out = {"dy": dy, "rho": rho, "P": P[:N], "e": e_int[:N], "sound": sound[:N], "x": x, "v": v,
                "count": count}
+        if with_energies and self.walled:
+            source = m.boundaries.boundary_class(X, N - m.frozen, N)
+            heat, work = np.empty((N, 2 * D)), np.empty((N, 2 * D))
+            passes.boundary_exchange(X, v_all, mass, s_iso, s_tensor, q, nb, count, m.kernel, m.norm, m.h,
+                                     self.periodic, self.length, source, heat, work)
+            out["boundary_heat"], out["boundary_work"] = heat.sum(axis=0), work.sum(axis=0)
         if with_energies:
             out["core_energy"] = core_e
             out["mirror_energy"] = mirror_e

@@ -6,7 +6,7 @@ import numpy as np
 
 from spam import eos
 from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES
-from spam.diagnostics import diagnostics, health
+from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import effect_schemas
 from spam.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
@@ -161,8 +161,30 @@ def initial_velocities(scene, x, uniform) -> np.ndarray:
     return v
 
 
+def fixed_wall_particles(scene, x):
+    """Layers of wall particles beyond each 'fixed' wall, continuing the square lattice 2 h deep, with the wall's
+    velocity U and temperature T [book 5.10, Fig. 5.11: "fixed particles" carrying the boundary values].
+    Returns (positions, velocities, temperatures); axes are extended in order, so corners fill too."""
+    b, dim = scene.boundaries, scene.domain.dimension
+    d = scene.initial.spacing or scene.initial.density ** (-1.0 / dim)
+    layers = int(np.ceil(2.0 * scene.resolution.h / d - 1e-9))
+    pos, vel, temp = np.zeros((0, dim)), np.zeros((0, dim)), np.zeros(0)
+    for a in range(dim):
+        if getattr(b, AXES[a]) != "fixed":
+            continue
+        cloud = np.concatenate([x, pos])
+        for side, edge, step in (("lower", cloud[:, a].min(), -d), ("upper", cloud[:, a].max(), d)):
+            wall = getattr(b, f"{AXES[a]}_{side}")
+            row = cloud[np.isclose(cloud[:, a], edge)]
+            new = np.concatenate([row + (k + 1) * step * np.eye(dim)[a] for k in range(layers)])
+            U = np.asarray(wall.wall_velocity or [0.0] * dim, dtype=float)
+            pos, vel = np.concatenate([pos, new]), np.concatenate([vel, np.tile(U, (new.shape[0], 1))])
+            temp = np.concatenate([temp, np.full(new.shape[0], wall.T)])
+    return pos, vel, temp
+
+
 def initial_state(scene):
-    """(y0, model): packed state and the typed model."""
+    """(y0, model, rates): packed state (fixed wall particles last), the typed model and its right-hand side."""
     uniform = _random(scene)
     x = initial_positions(scene, uniform)
     n, dim = x.shape
@@ -171,17 +193,19 @@ def initial_state(scene):
         data = np.load(scene.initial.file)
         if "v" in data:
             v = np.asarray(data["v"], dtype=float)
-    model = model_from_scene(scene, n)
+    xw, vw, Tw = fixed_wall_particles(scene, x)
+    model = model_from_scene(scene, n + xw.shape[0], frozen=xw.shape[0])
     rates = Rates(model)
-    y = np.zeros((n, rates.ncomp))
-    y[:, :dim], y[:, dim:2 * dim] = x, v
+    y = np.zeros((model.n, rates.ncomp))
+    y[:, :dim], y[:, dim:2 * dim] = np.concatenate([x, xw]), np.concatenate([v, vw])
     if rates.col_e >= 0:
         ini, dom = scene.initial, scene.domain
         if ini.temperature:
             T = linear_temperature(x[:, 1], dom.lower[1], dom.upper[1], *ini.temperature)
-            y[:, rates.col_e] = T * model.cv
+            y[:n, rates.col_e] = T * model.cv
         else:
-            y[:, rates.col_e] = ini.e
+            y[:n, rates.col_e] = ini.e
+        y[n:, rates.col_e] = Tw * model.cv
     if rates.col_rho >= 0:  # continuity density starts from the summed density
         y[:, rates.col_rho] = rates.evaluate(y, 0.0, summed_density=True)["rho"]
     return y, model, rates
@@ -212,8 +236,11 @@ def check(scene):
                                or kinds.count("sheared") != 1):
         raise SceneError("key 'boundaries.y' = 'sheared': a sheared-periodic box needs x = 'periodic' and "
                          "y = 'sheared' (shear flow along x, gradient along y)")
-    if "sheared" in kinds and "mirror" in kinds:
-        raise SceneError("boundaries: sheared-periodic and mirror boundaries cannot be combined")
+    if "sheared" in kinds and ("mirror" in kinds or "fixed" in kinds):
+        raise SceneError("boundaries: sheared-periodic and mirror or fixed boundaries cannot be combined")
+    if "fixed" in kinds and scene.initial.lattice != "square":
+        raise SceneError(f"key 'initial.lattice' = {scene.initial.lattice!r}: fixed wall particles continue a "
+                         f"'square' lattice (boundaries {kinds!r})")
     if b.shear_rate and "sheared" not in kinds:
         raise SceneError(f"key 'boundaries.shear_rate' = {b.shear_rate!r}: needs boundaries.y = 'sheared'")
     gas = scene.material.eos == "ideal_gas"
@@ -223,6 +250,11 @@ def check(scene):
             if wall.temperature != "insulated" and not gas:
                 raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.temperature' = {wall.temperature!r}: needs a "
                                  f"temperature, which material.eos = {scene.material.eos!r} does not provide")
+            if kinds[a] == "fixed" and (wall.temperature != "static" and gas or wall.velocity not in
+                                        ("static", "no_slip")):
+                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}': fixed wall particles hold the wall's values, "
+                                 f"so they need velocity = 'static' or 'no_slip' (got {wall.velocity!r}) and, for "
+                                 f"an ideal gas, temperature = 'static' with T (got {wall.temperature!r})")
             if wall.wall_velocity and len(wall.wall_velocity) != dim:
                 raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.wall_velocity' = {wall.wall_velocity!r}: "
                                  f"expected {dim} numbers")
@@ -279,11 +311,14 @@ def steps_of(scene) -> int:
 
 
 def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam") -> Result:
-    """Integrate the scene; `state_factory(scene) -> (y0, model, rates)` lets molecular dynamics share the loop."""
+    """Integrate the scene; `state_factory(scene) -> (y0, model, rates)` lets molecular dynamics (and starts from
+    another solver's state) share the loop. The result carries `.state`, `.model` and `.rates` of the end."""
     y, model, rates = state_factory(scene)
     dt, n_steps = scene.time.dt, steps_of(scene)
     step = INTEGRATORS[scene.time.integrator]
-    resolution = {"N": model.n, "h": model.h, "dt": dt, "steps": n_steps}
+    resolution = {"N": model.n_mobile, "h": model.h, "dt": dt, "steps": n_steps}
+    if model.frozen:
+        resolution["wall_particles"] = model.frozen
     if "resolution" in scene:
         resolution["kernel"] = scene.resolution.kernel
     result = Result(solver_name, scene, out_dir, resolution=resolution)
@@ -319,10 +354,11 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
               clock=lambda: clock["t"], progress=progress, label=scene.name)
     result.final = {k: v[-1] for k, v in result.series.items()}
     evaluations = rates.calls["forces"]
+    updates = evaluations * model.n_mobile  # the fluid's updates; fixed wall particles are overhead
     result.counters = {"passes": dict(rates.calls), "allocated": sorted(rates.allocated),
-                       "particle_updates": evaluations * model.n,
-                       "particle_updates_per_second": evaluations * model.n / max(result.wall_seconds, 1e-12)}
-    result.state = clock["y"]
+                       "particle_updates": updates,
+                       "particle_updates_per_second": updates / max(result.wall_seconds, 1e-12)}
+    result.state, result.model, result.rates = clock["y"], model, rates
     result.write()
     return result
 
@@ -342,6 +378,9 @@ def table(result) -> list[dict]:
         work = -b.shear_rate * volume * np.trapezoid(s["P_xy"], s["time"])
         rows.append({"quantity": "shear work -eps_dot V int P_xy dt", "initial": 0.0, "final": work})
         rows.append({"quantity": "energy change", "initial": 0.0, "final": s["total"][-1] - s["total"][0]})
+    elif any(k.startswith("heat_") for k in s):  # walls exchange energy with the fluid [book 5.10]
+        rows += [{"quantity": f"integral of {k}" if k.startswith(("heat_", "work_")) else k, "initial": 0.0,
+                  "final": v} for k, v in energy_budget(s).items()]
     elif "total" in s and s["total"][0]:
         rows.append({"quantity": "relative energy drift", "initial": 0.0,
                      "final": (s["total"][-1] - s["total"][0]) / abs(s["total"][0])})

@@ -17,6 +17,16 @@ from spam.scene import load_scene
 
 QUANTITIES = ("kinetic_energy", "nusselt_mean", "nusselt_superadiabatic")
 
+#: convergence case -> scene file: the book 2.12 cases (80 x 40 box, Ra = 10^4) and the grid references of the
+#: SPAM comparison of book 5.10 (100 x 50 box, Ra = 4 x 10^4)
+CASES = {
+    "periodic": "book-2.12-rayleigh-benard-periodic.toml",
+    "rigid-insulated": "book-2.12-rayleigh-benard-rigid-insulated.toml",
+    "rigid-conducting": "book-2.12-rayleigh-benard-rigid-conducting.toml",
+    "5.10-rigid": "book-5.10-grid-rigid.toml",
+    "5.10-periodic": "book-5.10-grid-periodic.toml",
+}
+
 
 def prolong(coarse_model, y, fine_model) -> np.ndarray:
     """Bilinear interpolation of a coarse state onto a finer grid of the same box; mass renormalised exactly."""
@@ -104,7 +114,7 @@ def main(argv=None) -> int:
     from pathlib import Path
 
     ap = argparse.ArgumentParser(description=main.__doc__)
-    ap.add_argument("cases", nargs="+", choices=["periodic", "rigid-insulated", "rigid-conducting"])
+    ap.add_argument("cases", nargs="+", choices=list(CASES))
     ap.add_argument("--levels", default="40x20,80x40,160x80,320x160")
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
@@ -112,10 +122,10 @@ def main(argv=None) -> int:
     root = Path(__file__).resolve().parents[2]
     out = Path(args.out)
     data = json.loads(out.read_text()) if out.is_file() else {
-        "source": "ours: continuum.fd (book 2.12 scheme), fixed 80 x 40 box refined; time.safety = 1.0", "cases": {}}
+        "source": "ours: continuum.fd (book 2.12 scheme), the scene's box refined; time.safety = 1.0", "cases": {}}
     command = "python -m continuum.fd.convergence " + " ".join(sys.argv[1:] if argv is None else argv)
     for case in args.cases:
-        rows = sweep(root / "data" / "scenes" / f"book-2.12-rayleigh-benard-{case}.toml", levels,
+        rows = sweep(root / "data" / "scenes" / CASES[case], levels,
                      overrides=["time.safety=1.0"])
         data["cases"][case] = converged_entry(rows, command)
         out.write_text(json.dumps(data, indent=1))
