@@ -69,12 +69,16 @@ def cmd_reproduce(args) -> int:
             print(f"{name:12s} {doc}")
         return 0
     _threads(args.threads)
-    out = Path(args.out or Path("runs") / f"reproduce-{args.figure}")
-    out.mkdir(parents=True, exist_ok=True)
-    entries = figure_function(args.figure)(out, quick=args.quick)
-    write_json(out / "summary.json", {"figure": args.figure, "provenance": provenance(), "quantities": entries})
-    print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
-    print(f"\nwrote {out / 'summary.json'}")
+    names = sorted(FIGURES) if args.figure == "all" else [args.figure]
+    for name in names:
+        out = Path(args.out or "runs") / f"reproduce-{name}" if args.figure == "all" else \
+            Path(args.out or Path("runs") / f"reproduce-{name}")
+        out.mkdir(parents=True, exist_ok=True)
+        entries = figure_function(name)(out, quick=args.quick)
+        write_json(out / "summary.json", {"figure": name, "provenance": provenance(), "quantities": entries})
+        print(f"\n{name}: {FIGURES[name][1]}")
+        print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
+        print(f"wrote {out / 'summary.json'}")
     return 0
 
 
@@ -162,8 +166,9 @@ def build_parser() -> argparse.ArgumentParser:
     f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
                        description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "
                                    "every quantity compared with the book as {name, book, ours, relative_difference}.")
-    f.add_argument("figure", nargs="?", help="figure name (see --list)")
-    f.add_argument("--out", metavar="DIR", help="output folder (default runs/reproduce-<figure>)")
+    f.add_argument("figure", nargs="?", help="figure name (see --list), or 'all'")
+    f.add_argument("--out", metavar="DIR", help="output folder (default runs/reproduce-<figure>; with 'all', "
+                                                 "the parent of one folder per figure)")
     f.add_argument("--quick", action="store_true", help="coarser, shorter runs (for a smoke test)")
     f.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
     f.add_argument("--list", action="store_true", help="list the figures")

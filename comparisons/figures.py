@@ -17,6 +17,12 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig9.1": ("continuum.fe.reproduce:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
     "fig9.7": ("continuum.fe.reproduce:figure_9_7", "FE penetration of a plate by a rigid ball (book 9.10)"),
     "fig2.10": ("continuum.fd.reproduce:figure_2_10", "Rayleigh-Benard grid solution, periodic and rigid sides (book 2.12)"),
+    "fig5.10": ("comparisons.rayleigh_benard_figures:figure_5_10",
+                "SPAM Rayleigh-Benard particles and velocities, static and dynamic mirrors (book 5.10)"),
+    "fig5.11": ("comparisons.rayleigh_benard_figures:figure_5_11",
+                "boundary constructions: fixed particles, static and dynamic mirrors (book 5.10)"),
+    "fig5.12": ("comparisons.rayleigh_benard_figures:figure_5_12",
+                "kinetic-energy histories of the grid and the two mirror treatments (book 5.10)"),
     "fig6.1": ("continuum.fd.reproduce:figure_6_1", "coexisting two-roll and four-roll Rayleigh-Benard states (book 6.2)"),
 }
 

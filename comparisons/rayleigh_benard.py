@@ -33,7 +33,7 @@ SWEEPS = {"N": dict(N=(1250, 5000, 20000), h=(3.0,)), "h": dict(N=(5000,), h=(2.
           "joint": dict(N=(1250, 5000, 20000), h=None)}
 JOINT_H = 3.0  # h/dx at N = 5000 on the joint path; h/dx grows like N^(1/4), neighbours like N^(1/2)
 COLUMNS = ("scene", "solver", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
-           "ke_book", "ke_error", "ke_error_converged", "ke_drift", "ke_history_difference", "velocity_l2",
+           "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2",
            "temperature_l2", "nusselt_bottom", "nusselt_top", "energy_change", "heat_in", "heat_out",
            "gravity_work", "wall_work", "budget_residual", "mass_drift", "wall_seconds",
            "particle_updates_per_second", "git")
@@ -197,41 +197,52 @@ def stretch_to_density(grid: GridReference, x, y):
     return out
 
 
-def spam_on_grid(rates, y, t, grid: GridReference, scale: float):
-    """SPAM (vx, vy, T) f0-averaged onto the grid's nodes [book 4.6], images and wall particles included."""
-    from spam.interpolation import to_grid
-    from spam.kernels import KERNELS, Kernel
-
+def particles_and_images(rates, y, t):
+    """Positions, velocities and temperatures of every point a smooth-particle average sees: the particles, the
+    fixed wall particles and the mirror images with the values their wall rule gives them [book 4.6, 5.10]."""
     m = rates.m
     D = m.dim
     x = rates.positions(y, t)
     v = y[:, D:2 * D]
     T = (m.gamma - 1.0) * y[:, rates.col_e]
-    if rates.ghosts is not None:
-        X = np.concatenate([x, rates.ghosts.build(x, t)])
-        V, TT = rates.ghosts.velocity(v), rates.ghosts.temperature(T)
-    else:
-        X, V, TT = x, v, T
+    if rates.ghosts is None:
+        return x, v, T
+    return np.concatenate([x, rates.ghosts.build(x, t)]), rates.ghosts.velocity(v), rates.ghosts.temperature(T)
+
+
+def average_at(points, rates, X, values):
+    """f0 (mesh) average [book 4.6] of `values` carried by points X (from `particles_and_images`) at `points`."""
+    from spam.interpolation import to_grid
+    from spam.kernels import KERNELS, Kernel
+
+    m = rates.m
+    b = m.boundaries
+    k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.h, m.dim)
+    lower = np.where(b.periodic, b.lower, b.lower - 3.0 * m.h)
+    upper = np.where(b.periodic, b.upper, b.upper + 3.0 * m.h)
+    return to_grid(points, X, values, k, lower=lower, upper=upper, periodic=b.periodic)[0]
+
+
+def spam_on_grid(rates, y, t, grid: GridReference, scale: float):
+    """SPAM (vx, vy, T) f0-averaged onto the grid's nodes, images and wall particles included."""
+    X, V, T = particles_and_images(rates, y, t)
     gx, gy = grid.nodes()
     points = np.column_stack([gx.ravel(), gy.ravel()]) / scale
-    b = m.boundaries
-    k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.h, D)
-    lower, upper = b.lower - 3.0 * m.h, b.upper + 3.0 * m.h
-    periodic = b.periodic
-    lower = np.where(periodic, b.lower, lower)
-    upper = np.where(periodic, b.upper, upper)
-    out = [to_grid(points, X, f, k, lower=lower, upper=upper, periodic=periodic)[0].reshape(gx.shape)
-           for f in (V[:, 0], V[:, 1], TT)]
-    return out
+    return [average_at(points, rates, X, f).reshape(gx.shape) for f in (V[:, 0], V[:, 1], T)]
 
 
 def compare_fields(spam_fields, grid: GridReference) -> dict:
-    """Relative L2 velocity error |v_s - v_g| / |v_g| and RMS temperature error / Delta T over the nodes."""
+    """Relative L2 velocity error |v_s - v_g| / |v_g| and RMS temperature error / Delta T over the nodes, and the
+    kinetic energy of the smoothed SPAM flow by the grid's own formula (grid density, SPAM velocities): unlike the
+    particles' KE it leaves out the particle-scale velocity noise."""
     vx, vy, T = grid.fields()
     sx, sy, sT = spam_fields
     dT = grid.final.get("delta_T", 1.0)
+    rho, _, _, e, _ = grid.model.split(grid.state)
+    smooth = grid.model.diagnostics(grid.model.pack(rho, sx, sy, e), 1.0)["kinetic_energy"] / grid.final["mass"]
     return {"velocity_l2": float(np.sqrt(np.sum((sx - vx) ** 2 + (sy - vy) ** 2) / np.sum(vx ** 2 + vy ** 2))),
-            "temperature_l2": float(np.sqrt(np.mean((sT - T) ** 2)) / dT)}
+            "temperature_l2": float(np.sqrt(np.mean((sT - T) ** 2)) / dT),
+            "ke_field_book": float(smooth * M0), "ke_field_error": float(smooth / grid.ke_per_mass - 1.0)}
 
 
 def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="grid", dt=0.2, t_book=1000.0,
@@ -294,7 +305,8 @@ def grid_row(grid: GridReference) -> dict:
             "start": "rest", "N": grid.nx * grid.ny, "h_dx": float("nan"), "neighbours": float("nan"),
             "t_book": f["time"], "steps": f["steps"], "dt": f["dt"], "ke_book": ke, "ke_error": 0.0,
             "ke_error_converged": ke / converged - 1.0, "ke_drift": 0.0, "ke_history_difference": 0.0,
-            "velocity_l2": 0.0, "temperature_l2": 0.0, "nusselt_bottom": f["nusselt_bottom"],
+            "velocity_l2": 0.0, "temperature_l2": 0.0, "ke_field_book": ke, "ke_field_error": 0.0,
+            "nusselt_bottom": f["nusselt_bottom"],
             "nusselt_top": f["nusselt_top"], "mass_drift": f["mass_relative_drift"],
             "budget_residual": f["energy_budget_relative"], "wall_seconds": grid.wall_seconds,
             "zone_updates_per_second": grid.nx * grid.ny * f["steps"] / max(grid.wall_seconds, 1e-12),
@@ -487,14 +499,18 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
          + ", ".join(f"N = {N}, h/dx = {h:g}, {w}: {c:.0f} s" for (N, h, w), c in zip(plan, cost))
          + f"; total {sum(cost):.0f} s")
-    rows, histories = [grid_row(grid)], {}
+    rows, histories, run_dirs = [grid_row(grid)], {}, {}
     meta = {"provenance": provenance(), "grid": {"nx": grid.nx, "ny": grid.ny, "sides": sides,
-            "ke_book": grid.ke_per_mass * M0, "converged": conv}, "dt": dt, "t_book": t_book, "start": start}
+            "ke_book": grid.ke_per_mass * M0, "converged": conv, "history": {
+                "t_book": grid.time.tolist(), "ke_book": (grid.kinetic / grid.final["mass"] * M0).tolist()}},
+            "dt": dt, "t_book": t_book, "start": start}
     report = {}
 
     def write():
         spam_rows = [r for r in rows if r["solver"] == "spam"]
-        report.update(rows=rows, fits=fits(rows), work_precision=work_precision(rows, grid), **meta)
+        report.update(rows=rows, fits=fits(rows), work_precision=work_precision(rows, grid), **meta,
+                      histories={k: {"t_book": t.tolist(), "ke_book": ke.tolist()} for k, (t, ke) in histories.items()},
+                      run_dirs=run_dirs)
         write_csv(out / "rows.csv", rows)
         write_csv(out / "work_precision.csv", report["work_precision"])
         write_json(out / "comparison.json", report)
@@ -511,12 +527,14 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
             r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / f"N{N}-h{h:g}-{w}", progress=progress)
             r["row"]["predicted_seconds"] = predicted
             rows.append(r["row"])
-            histories[f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}"] = (r["t_book"], r["ke_book"])
+            label = f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}"
+            histories[label] = (r["t_book"], r["ke_book"])
+            run_dirs[label] = f"N{N}-h{h:g}-{w}"
             write()
     finally:
         write()
         shown = ("solver", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
-                 "ke_error_converged", "ke_drift", "ke_history_difference", "velocity_l2", "temperature_l2",
+                 "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2", "temperature_l2",
                  "nusselt_bottom", "nusselt_top", "budget_residual", "wall_seconds", "particle_updates_per_second")
         echo("\n" + markdown_table(rows, list(shown)))
         if report.get("fits"):

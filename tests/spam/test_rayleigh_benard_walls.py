@@ -40,3 +40,40 @@ def test_static_mirror_disturbs_the_wall_rows():
     interior = (height > 6.0) & (height < 44.0)
     assert np.abs(acc[interior, 1]).max() < 3e-3 * G
     assert np.abs(e_dot[interior]).max() == pytest.approx(0.0, abs=1e-15)
+
+
+def test_fixed_wall_particles_hold_their_place_and_values():
+    """Fig. 5.11's fixed boundary particles: 2 h deep layers (6 rows at h = 3) below and above the fluid, at rest,
+    at the wall temperature, never moved by the integrator."""
+    scene = load_scene(SCENES / "book-5.10-rayleigh-benard-spam-fixed.toml", ["time.t_end=0", "time.steps=4"])
+    result = solver.run(scene, progress=False)
+    model, y = result.model, result.state
+    assert model.frozen == 2 * 6 * 100 and model.n_mobile == 5000
+    y0, _, _ = solver.initial_state(scene)
+    wall = slice(model.n_mobile, None)
+    assert np.array_equal(y[wall], y0[wall])
+    T = y[wall, 4]
+    assert set(np.round(T, 12)) == {1.5, 0.5}
+    assert np.all((y[wall, 1] < 0.0) == (T == 1.5))
+    assert result.resolution["N"] == 5000
+
+
+@pytest.mark.parametrize("walls", ["dynamic", "static", "fixed"])
+def test_energy_budget_closes(walls):
+    """Total energy (kinetic + internal + gravitational) changes by the heat and work of the walls [book 5.10]:
+    sampled every step over 8 time units, the account closes to the trapezoid rule's error, below 3e-3 of the
+    heat through the floor at dt = 0.2 and falling like dt^2; insulated side walls pass no heat at all."""
+    from comparisons.rayleigh_benard import spam_scene
+    from spam.diagnostics import energy_budget
+
+    residual = []
+    for dt in (0.2, 0.1):
+        base = spam_scene(450, 3.0, walls)
+        scene = load_scene(base.path, [*base.overrides, "time.t_end=0", f"time.steps={int(8 / dt)}",
+                                       "output.every=1", f"time.dt={dt}"])
+        budget = energy_budget(solver.run(scene, progress=False).series)
+        residual.append(abs(budget["residual"]))
+        assert budget["heat_y_lower"] > 0 > budget["heat_y_upper"]
+        assert abs(budget["heat_x_lower"]) < 1e-12 and abs(budget["heat_x_upper"]) < 1e-12
+    assert residual[0] < 3e-3 * abs(budget["heat_y_lower"])
+    assert 3.5 < residual[0] / residual[1] < 4.5

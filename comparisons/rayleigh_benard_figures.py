@@ -1,0 +1,149 @@
+"""Book Figures 5.10, 5.11 and 5.12: SPAM Rayleigh-Benard with static and dynamic mirrors against the grid.
+
+Figs. 5.10 and 5.12 come from one comparison run (static and dynamic mirrors from the book's initial rolls, and the
+grid), kept in OUT/runs and reused by the other figure; Fig. 5.11 draws the boundary constructions from the very
+image code the solver uses.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from comparisons import rayleigh_benard as rb  # noqa: E402
+from comparisons.report import book_entry, write_csv  # noqa: E402
+
+MIRRORS = ("static", "dynamic")
+
+
+def book_runs(out: Path, quick: bool) -> tuple[dict, Path]:
+    """The comparison behind Figs. 5.10 and 5.12: N = 5000, h/dx = 3, both mirrors from the initial rolls to
+    t = 5000 (the book's run length); quick: N = 450 to t = 300. Reused when OUT/runs already holds it."""
+    N, t_book = (450, 300.0) if quick else (5000, 5000.0)
+    target = Path(out).parent / f"rayleigh-benard-5.10-N{N}-t{t_book:g}"
+    done = target / "comparison.json"
+    if done.is_file():
+        report = json.loads(done.read_text())
+        have = {r["walls"] for r in report["rows"] if r["solver"] == "spam" and r["N"] == rb_n(N)}
+        if report["t_book"] == t_book and report["start"] == "rest" and have >= set(MIRRORS):
+            return report, target
+    return rb.compare([(N, 3.0)], MIRRORS, "rigid", "rest", 0.2, t_book, 100, target), target
+
+
+def rb_n(N: int) -> int:
+    n = rb.box_height(N)
+    return 2 * n * n
+
+
+def _spam_rows(report):
+    return {r["walls"]: r for r in report["rows"] if r["solver"] == "spam"}
+
+
+def figure_5_12(out: Path, quick: bool) -> list[dict]:
+    """Kinetic-energy histories of the grid and of SPAM with static and dynamic mirrors [book 5.10, Fig. 5.12]."""
+    report, _ = book_runs(out, quick)
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    g = report["grid"]["history"]
+    ax.plot(g["t_book"], g["ke_book"], "k-", lw=2, label=f"grid {report['grid']['nx']} x {report['grid']['ny']}")
+    rows = [{"source": "grid", "t_book": t, "ke_book": k} for t, k in zip(g["t_book"], g["ke_book"])]
+    for label, h in report["histories"].items():
+        ax.plot(h["t_book"], h["ke_book"], lw=1.2, label=label)
+        rows += [{"source": label, "t_book": t, "ke_book": k} for t, k in zip(h["t_book"], h["ke_book"])]
+    ax.set_xlim(0, report["t_book"])
+    ax.set(xlabel="time", ylabel="kinetic energy", title="Book Fig. 5.12: Rayleigh-Benard kinetic energy, Ra = 40 000")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "fig5.12-kinetic-energy.png", dpi=120)
+    plt.close(fig)
+    write_csv(out / "fig5.12-kinetic-energy.csv", rows)
+    spam = _spam_rows(report)
+    ke_grid = report["grid"]["ke_book"]
+    apart = abs(spam["static"]["ke_book"] - spam["dynamic"]["ke_book"]) / ke_grid
+    off = min(abs(spam[w]["ke_error"]) for w in MIRRORS)
+    N = spam["static"]["N"]
+    return [
+        book_entry(f"static mirror: KE error against the grid, N = {N}", 0.03, abs(spam["static"]["ke_error"]),
+                   "book 5.10: a few thousand particles agree with the grid within a few percent (static mirror)"),
+        book_entry(f"dynamic mirror: KE error against the grid, N = {N}", 0.03, abs(spam["dynamic"]["ke_error"]),
+                   "book 5.10: no improvement over static in two dimensions"),
+        book_entry("KE difference static - dynamic over the smaller deviation from the grid", float("nan"),
+                   apart / off if off else float("nan"),
+                   "book 5.10: the two mirrors differ, but by less than either differs from the grid (< 1)"),
+    ]
+
+
+def figure_5_10(out: Path, quick: bool) -> list[dict]:
+    """Particles and velocity arrows at the end of the static (top) and dynamic (bottom) runs [book Fig. 5.10]."""
+    report, target = book_runs(out, quick)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 8.4))
+    entries = []
+    spam = _spam_rows(report)
+    for ax, walls in zip(axes, MIRRORS):
+        label = next(k for k in report["run_dirs"] if k.endswith(walls))
+        run = json.loads((target / report["run_dirs"][label] / "result.json").read_text())
+        state = np.load(target / report["run_dirs"][label] / run["snapshots"][-1]["npz"])
+        x, v = state["x"], state["v"]
+        scale = rb.H0 / (x[:, 1].max() - x[:, 1].min() + 1.0)
+        ax.plot(x[:, 0], x[:, 1], ".", ms=1.5, color="0.6")
+        step = max(1, x.shape[0] // 1250)
+        ax.quiver(x[::step, 0], x[::step, 1], v[::step, 0], v[::step, 1], angles="xy", scale_units="xy",
+                  scale=0.01 / scale, width=0.002)
+        ax.set_aspect("equal")
+        ax.set_title(f"{walls} mirror, N = {x.shape[0]}, t = {run['snapshots'][-1]['time'] * scale:.0f}, "
+                     f"KE = {spam[walls]['ke_book']:.3g} (grid {report['grid']['ke_book']:.3g})")
+        write_csv(out / f"fig5.10-{walls}.csv", [{"x": a, "y": b, "vx": c, "vy": d} for (a, b), (c, d) in zip(x, v)])
+        entries.append(book_entry(f"{walls} mirror: velocity L2 error against the grid", float("nan"),
+                                  spam[walls]["velocity_l2"], "book: two rolls, similar for both mirrors"))
+    fig.tight_layout()
+    fig.savefig(out / "fig5.10-particles.png", dpi=120)
+    plt.close(fig)
+    return entries
+
+
+def figure_5_11(out: Path, quick: bool) -> list[dict]:
+    """The boundary constructions [book Fig. 5.11]: fixed wall particles, static mirror (images carry the wall
+    temperature and v = 0) and dynamic mirror ((T, v)_image = 2 (T, v)_wall - (T, v)_particle), drawn from the
+    solver's own images for a hot bottom wall, with the f0-interpolated wall temperature of each."""
+    from spam.solver import initial_state
+
+    T_wall = 1.5
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
+    entries, rows = [], []
+    for ax, walls in zip(axes, ("fixed", "static", "dynamic")):
+        scene = rb.spam_scene(450, 3.0, walls, "periodic")
+        y, model, rates = initial_state(scene)
+        n = model.n_mobile
+        X, V, TT = rb.particles_and_images(rates, y, 0.0)
+        kind = np.array(["particle"] * n + ["wall particle"] * model.frozen + ["image"] * (X.shape[0] - y.shape[0]))
+        near = X[:, 1] < 4.5
+        kk = kind[near]
+        sc = None
+        for k, marker in (("particle", "o"), ("wall particle", "s"), ("image", "D")):
+            sel = kk == k
+            if sel.any():
+                sc = ax.scatter(X[near][sel, 0], X[near][sel, 1], c=TT[near][sel], cmap="coolwarm", vmin=1.3, vmax=1.7,
+                                marker=marker, s=30, edgecolors="k", linewidths=0.3, label=k)
+        ax.quiver(X[near, 0], X[near, 1], V[near, 0], V[near, 1], angles="xy", scale_units="xy", scale=0.04, width=0.004)
+        ax.axhline(0.0, color="k", lw=1.5)
+        ax.set(xlim=(0, 12), ylim=(-6.5, 4.5), title=f"{walls}", xlabel="x")
+        ax.legend(fontsize=7, loc="upper right")
+        wall = np.column_stack([np.linspace(1, 11, 11), np.zeros(11)])
+        T_on_wall = rb.average_at(wall, rates, X, TT)
+        error = float(np.max(np.abs(T_on_wall - T_wall)))
+        entries.append(book_entry(f"{walls}: largest error of the interpolated wall T (book: exact for the dynamic mirror)",
+                                  0.0, error))
+        rows += [{"construction": walls, "kind": a, "x": p[0], "y": p[1], "vx": q[0], "vy": q[1], "T": t}
+                 for a, p, q, t in zip(kind[near], X[near], V[near], TT[near])]
+    axes[0].set_ylabel("y (wall at 0)")
+    fig.colorbar(sc, ax=axes, label="temperature", shrink=0.8)
+    fig.suptitle("Book Fig. 5.11: boundary constructions at a hot wall (T_wall = 1.5)")
+    fig.savefig(out / "fig5.11-boundaries.png", dpi=120)
+    plt.close(fig)
+    write_csv(out / "fig5.11-boundaries.csv", rows)
+    return entries
