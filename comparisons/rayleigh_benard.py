@@ -33,10 +33,10 @@ SWEEPS = {"N": dict(N=(1250, 5000, 20000), h=(3.0,)), "h": dict(N=(5000,), h=(2.
           "joint": dict(N=(1250, 5000, 20000), h=None)}
 JOINT_H = 3.0  # h/dx at N = 5000 on the joint path; h/dx grows like N^(1/4), neighbours like N^(1/2)
 COLUMNS = ("scene", "solver", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
-           "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2",
-           "temperature_l2", "nusselt_bottom", "nusselt_top", "energy_change", "heat_in", "heat_out",
-           "gravity_work", "wall_work", "budget_residual", "mass_drift", "wall_seconds",
-           "particle_updates_per_second", "git")
+           "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
+           "ke_history_difference", "velocity_l2", "temperature_l2", "nusselt_bottom", "nusselt_top",
+           "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
+           "wall_seconds", "particle_updates_per_second", "git")
 
 
 # ---- the problem at each size --------------------------------------------------------------------
@@ -47,7 +47,7 @@ def box_height(N: int) -> int:
 
 
 def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid", dt: float = 0.2,
-               t_book: float = 1000.0, every_book: float = 5.0):
+               t_book: float = 1000.0, every_book: float = 1.0):
     """The book 5.10 scene scaled to N particles (book scaling, see the module docstring)."""
     from spam.scene import load_scene
 
@@ -156,10 +156,9 @@ def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = Non
 # ---- SPAM runs ----------------------------------------------------------------------------------
 
 def from_grid(grid: GridReference):
-    """A SPAM state factory: the grid's steady state on the particles. The lattice is stretched column by column
-    so that its mass below every height matches the grid's density there (a uniform lattice would start far from
-    hydrostatic balance: the convecting core is nearly isothermal, so its density falls with height), then each
-    particle takes the grid's velocity and temperature at its place."""
+    """A SPAM state factory: the grid's steady state on the particles. The lattice is stretched onto the grid's
+    density (a uniform lattice would start far from hydrostatic balance: the convecting core is nearly isothermal,
+    so its density falls with height), then each particle takes the grid's velocity and temperature there."""
     from spam.solver import initial_state
 
     def factory(scene):
@@ -168,7 +167,7 @@ def from_grid(grid: GridReference):
         s = H0 / (upper[1] - lower[1])
         n, D = model.n_mobile, model.dim
         x = y[:n, :D] * s
-        y[:n, 1] = stretch_to_density(grid, x[:, 0], x[:, 1]) / s
+        y[:n, 0], y[:n, 1] = (c / s for c in stretch_to_density(grid, x[:, 0], x[:, 1]))
         vx, vy, T = grid.sample(y[:n, :D] * s)
         y[:n, D], y[:n, D + 1] = vx, vy
         y[:n, rates.col_e] = T * model.cv
@@ -178,23 +177,24 @@ def from_grid(grid: GridReference):
 
 
 def stretch_to_density(grid: GridReference, x, y):
-    """Heights of lattice points moved so that, in each lattice column, the fraction of the column's particles
-    below a point equals the fraction of the grid column's mass below it (book units, uniform lattice in)."""
+    """A uniform lattice (book units) moved onto the grid's density (a Knothe-Rosenblatt map): columns move so
+    that the mass left of each equals the grid's, then heights within each column so that the mass below each
+    point equals the grid column's. Returns the new (x, y)."""
     g = grid.model.grid
     rho = grid.model.split(grid.state)[0]  # zone densities, (ny, nx)
-    edges = g.lower[1] + g.dy * np.arange(g.ny + 1)
-    xc = g.lower[0] + g.dx * (np.arange(g.nx) + 0.5)
-    mass = np.concatenate([np.zeros((1, g.nx)), np.cumsum(rho, axis=0)])
-    mass /= mass[-1]
+    x_edges = g.lower[0] + g.dx * np.arange(g.nx + 1)
+    y_edges = g.lower[1] + g.dy * np.arange(g.ny + 1)
+    columns = np.concatenate([[0.0], np.cumsum(rho.sum(axis=0))])
+    x_new = np.interp((x - g.lower[0]) / g.width, columns / columns[-1], x_edges)
+    below = np.concatenate([np.zeros((1, g.nx)), np.cumsum(rho, axis=0)])
+    below /= below[-1]
     fraction = (y - g.lower[1]) / g.height
-    out = np.empty_like(y)
-    for column in np.unique(x):  # a loop over lattice columns, each a vectorised inversion
-        on = x == column
-        i = int(np.clip(np.searchsorted(xc, column), 1, g.nx - 1))
-        a = np.clip((column - xc[i - 1]) / g.dx, 0.0, 1.0)
-        cumulative = (1.0 - a) * mass[:, i - 1] + a * mass[:, i]
-        out[on] = np.interp(fraction[on], cumulative, edges)
-    return out
+    y_new = np.empty_like(y)
+    for column in np.unique(x_new):  # a loop over lattice columns, each a vectorised inversion
+        on = x_new == column
+        i = min(int((column - g.lower[0]) / g.dx), g.nx - 1)
+        y_new[on] = np.interp(fraction[on], below[:, i], y_edges)
+    return x_new, y_new
 
 
 def particles_and_images(rates, y, t):
@@ -263,7 +263,9 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     ke = np.asarray(s["kinetic"]) / mass * M0
     ke_grid = grid.ke_per_mass * M0
     # the history against the grid's at the same book time (a steady grid state when started from it)
-    history = np.full_like(ke, ke_grid) if start == "grid" else np.interp(t_b, grid.time, grid.kinetic)
+    history = np.full_like(ke, ke_grid) if start == "grid" else \
+        np.interp(t_b, grid.time, grid.kinetic / grid.final["mass"] * M0)
+    grid_steady = start == "grid" or t_b[-1] >= grid.final.get("steady_at", float("inf"))
     tail = t_b >= 0.8 * t_b[-1]
     fields = spam_on_grid(result.rates, result.state, s["time"][-1], grid, scale)
     budget = energy_budget(s)
@@ -274,8 +276,9 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
         "scene": scene.name, "solver": "spam", "walls": walls, "sides": grid.sides, "start": start,
         "N": result.model.n_mobile, "h_dx": h_dx, "neighbours": float(np.mean(s["neighbours"])),
         "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": dt,
-        "ke_book": float(ke[-1]), "ke_error": float(ke[-1] / ke_grid - 1.0),
-        "ke_error_converged": float(ke[-1] / converged - 1.0),
+        # against the grid's KE at the same time (its steady value once it is steady, or when started from it)
+        "ke_book": float(ke[-1]), "ke_error": float(ke[-1] / history[-1] - 1.0),
+        "ke_error_converged": float(ke[-1] / converged - 1.0) if grid_steady else float("nan"),
         # relative change of KE over the last fifth of the run: how far from steady the row still is
         "ke_drift": float((ke[-1] - ke[tail][0]) / ke_grid),
         "ke_history_difference": float(np.sqrt(np.mean((ke - history) ** 2)) / ke_grid),
@@ -301,7 +304,8 @@ def grid_row(grid: GridReference) -> dict:
     converged = grid.converged.get("kinetic_energy", {}).get("extrapolated", float("nan"))
     ke = grid.ke_per_mass * M0
     f = grid.final
-    return {"scene": f"book-5.10-grid-{grid.sides}", "solver": "fd", "walls": "grid", "sides": grid.sides,
+    return {**{c: float("nan") for c in COLUMNS},
+            "scene": f"book-5.10-grid-{grid.sides}", "solver": "fd", "walls": "grid", "sides": grid.sides,
             "start": "rest", "N": grid.nx * grid.ny, "h_dx": float("nan"), "neighbours": float("nan"),
             "t_book": f["time"], "steps": f["steps"], "dt": f["dt"], "ke_book": ke, "ke_error": 0.0,
             "ke_error_converged": ke / converged - 1.0, "ke_drift": 0.0, "ke_history_difference": 0.0,
@@ -335,17 +339,20 @@ def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float)
     return out
 
 
-def measure_throughput(walls="dynamic", sides="rigid", N=1250) -> float:
-    """Particle-updates per second of the Rayleigh-Benard right-hand side at N (a few evaluations, compiled)."""
+def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
+    """Particle-updates per second (one update = one right-hand-side evaluation of one particle) of full RK4 steps
+    of the Rayleigh-Benard scene at N, compiled code, with the time loop's per-step work, for at least a second."""
+    from spam.integrators import INTEGRATORS
     from spam.solver import initial_state
 
     y, model, rates = initial_state(spam_scene(N, 3.0, walls, sides))
-    rates.evaluate(y, 0.0)
-    start, count = time.perf_counter(), 0
-    while time.perf_counter() - start < 1.0 or count < 3:
-        rates.evaluate(y, 0.0)
-        count += 1
-    return model.n_mobile * count / (time.perf_counter() - start)
+    rk4 = INTEGRATORS["rk4"]
+    y = rates.post_step(rk4(rates, y, 0.0, dt), dt)
+    start, steps = time.perf_counter(), 0
+    while time.perf_counter() - start < 1.0 or steps < 3:
+        y = rates.post_step(rk4(rates, y, 0.0, dt), dt)
+        steps += 1
+    return 4 * model.n_mobile * steps / (time.perf_counter() - start)
 
 
 def observed_order(x, err) -> dict:
@@ -493,7 +500,7 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     echo(f"grid reference: {grid.nx} x {grid.ny} zones, {sides} sides, KE = {grid.ke_per_mass * M0:.4f} "
          f"(Richardson limit {conv.get('extrapolated', float('nan')):.4f}, so the grid's own KE error is "
          f"{grid.ke_per_mass * M0 / conv.get('extrapolated', float('nan')) - 1.0:+.2%}), {grid.wall_seconds:.1f} s")
-    rate = measure_throughput(walls[0], sides)
+    rate = measure_throughput(walls[0], sides, dt=dt)
     plan = [(N, h, w) for N, h in runs for w in walls]
     cost = predicted_seconds([(N, h) for N, h, _ in plan], t_book, dt, rate)
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "

@@ -38,6 +38,7 @@ def diagnostics(model, fields: dict) -> dict:
             if b.kinds[c // 2] in ("mirror", "fixed"):
                 wall = f"{'xyz'[c // 2]}_{('lower', 'upper')[c % 2]}"
                 out[f"heat_{wall}"], out[f"work_{wall}"] = float(heat), float(work)
+        out["reflection_energy"] = fields["reflection_energy"]
     out["neighbours"] = float(fields["count"][:n].mean())
     if "rho" in fields:
         out.update(rho_min=float(fields["rho"][:n].min()), rho_max=float(fields["rho"][:n].max()))
@@ -75,7 +76,8 @@ def health(fields: dict) -> str | None:
 def energy_budget(series: dict) -> dict:
     """The walled fluid's energy account from a run's time series [book 5.10]: heat and work of each wall,
     integrated in time (trapezoids over the observed samples), against the change of the total energy
-    (kinetic + internal + gravitational). The residual is the quadrature's error plus any unaccounted term."""
+    (kinetic + internal + gravitational); `reflections` is the energy that particles reflected at a mirror
+    gained (their position jump in the gravitational field). The residual is the quadrature's error."""
     t = np.asarray(series["time"])
     out = {}
     for key in series:
@@ -83,6 +85,7 @@ def energy_budget(series: dict) -> dict:
             out[key] = float(np.trapezoid(series[key], t))
     out["gravity_work"] = -(series["gravitational"][-1] - series["gravitational"][0])
     out["energy_change"] = series["total"][-1] - series["total"][0]
-    exchanged = sum(v for k, v in out.items() if k.startswith(("heat_", "work_")))
+    out["reflections"] = series["reflection_energy"][-1] - series["reflection_energy"][0]
+    exchanged = sum(v for k, v in out.items() if k.startswith(("heat_", "work_"))) + out["reflections"]
     out["residual"] = out["energy_change"] - exchanged
     return out

@@ -54,6 +54,7 @@ class Rates:
         self.y_centre = 0.5 * (b.lower[1] + b.upper[1]) if b.sheared else 0.0
         self.has = set(model.effects)
         self.tensor = "viscosity" in self.has
+        self.reflection_energy = 0.0  # energy added by particles reflected at mirrors, summed over the run
         self.calls = Counter()  # pass name -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
 
@@ -74,6 +75,12 @@ class Rates:
         if self.ghosts is not None:
             x, v = y[:, :D].copy(), y[:, D:2 * D].copy()
             self.ghosts.bounce(x, v)
+            # the energy a reflection adds (kinetic, and gravitational from the position jump) [book 5.10 budget]
+            m = self.m.mass[:, None]
+            jump = 0.5 * float((m * (v * v - y[:, D:2 * D] ** 2)).sum())
+            if self.m.gravity is not None:
+                jump -= float((m * (x - y[:, :D]) * self.m.gravity).sum())
+            self.reflection_energy += jump
             y[:, :D], y[:, D:2 * D] = x, v
         if self.reflecting_axes.size:
             b = self.m.boundaries
@@ -217,6 +224,7 @@ class Rates:
             passes.boundary_exchange(X, v_all, mass, s_iso, s_tensor, q, nb, count, m.kernel, m.norm, m.h,
                                      self.periodic, self.length, source, heat, work)
             out["boundary_heat"], out["boundary_work"] = heat.sum(axis=0), work.sum(axis=0)
+            out["reflection_energy"] = self.reflection_energy
         if with_energies:
             out["core_energy"] = core_e
             out["mirror_energy"] = mirror_e

@@ -1,0 +1,111 @@
+"""SPAM against the grid on the Rayleigh-Benard problem of book 5.10: scaling, starts, fits, and a coarse
+comparison (the full sweeps are `spamcv compare rayleigh-benard`, not tests)."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+from comparisons import rayleigh_benard as rb
+
+
+@pytest.fixture(scope="module")
+def grid(tmp_path_factory):
+    """The 100 x 50 grid reference from the book's initial rolls to steady state (about 15 s)."""
+    return rb.grid_reference("rigid", 100, cache=tmp_path_factory.mktemp("grid"), progress=False)
+
+
+@pytest.mark.parametrize("N", [450, 1250, 5000, 20000])
+def test_book_scaling_keeps_the_physical_problem(N):
+    """Book 2.12/5.10 scaling: unit spacing, H = sqrt(N/2), g = 1/H, nu = D_T = H/200, so Ra = g H^3 / (nu D_T)
+    = 40 000, Pr = 1, g H = 1 and the 2:1 box at every N."""
+    scene = rb.spam_scene(N, 3.0)
+    H = scene.domain.upper[1]
+    assert scene.initial.counts == [2 * int(H), int(H)] and 2 * H * H == N
+    g, nu, D = -scene.effects.gravity.g[1], scene.effects.viscosity.nu, scene.effects.heat_conduction.D_T
+    assert g * H ** 3 / (nu * D) == pytest.approx(40_000, rel=1e-12)
+    assert nu / D == 1.0 and g * H == pytest.approx(1.0, rel=1e-12)
+    assert scene.time.t_end == pytest.approx(1000.0 * H / 50.0)
+
+
+def test_grid_reference_is_the_converged_study(grid):
+    """The reference is the 100 x 50 level of the recorded convergence study (KE within 0.1 % of it) and that
+    study puts its own error at +0.50 % of the Richardson limit (order 2.04 +- 0.06)."""
+    level = next(lv for lv in grid.converged["levels"] if lv["nx"] == 100)
+    assert grid.ke_per_mass * rb.M0 == pytest.approx(level["kinetic_energy"], rel=1e-3)
+    ke = grid.converged["kinetic_energy"]
+    assert abs(ke["order"] - 2.0) < 0.2
+    assert grid.ke_per_mass * rb.M0 / ke["extrapolated"] - 1.0 == pytest.approx(0.005, abs=0.001)
+
+
+def test_start_from_grid_reproduces_the_grid_fields(grid):
+    """Particles started from the grid's steady state carry it: interpolated back onto the grid, the velocity is
+    within 3 % (L2) at N = 1250 and the error falls by more than 2x at N = 5000 (kernel smoothing ~ (h/H)^2); the
+    stretched lattice has the grid's density to 3 % away from the walls."""
+    errors = []
+    for N in (1250, 5000):
+        scene = rb.spam_scene(N, 3.0)
+        y, model, rates = rb.from_grid(grid)(scene)
+        scale = rb.H0 / scene.domain.upper[1]
+        errors.append(rb.compare_fields(rb.spam_on_grid(rates, y, 0.0, grid, scale), grid))
+        rho = rates.evaluate(y, 0.0)["rho"][:model.n_mobile]
+        x = y[:model.n_mobile, :2] * scale
+        interior = (x[:, 1] > 10) & (x[:, 1] < 40) & (x[:, 0] > 10) & (x[:, 0] < 90)
+        zone = np.minimum((x[interior] / grid.model.grid.dx).astype(int), [grid.nx - 1, grid.ny - 1])
+        rho_grid = grid.model.split(grid.state)[0][zone[:, 1], zone[:, 0]]
+        assert np.abs(rho[interior] / rho_grid - 1.0).max() < 0.03
+    assert errors[0]["velocity_l2"] < 0.03 and errors[0]["temperature_l2"] < 0.005
+    assert errors[1]["velocity_l2"] < 0.5 * errors[0]["velocity_l2"]
+
+
+def test_observed_order_and_floor():
+    x = np.array([25.0, 50.0, 100.0, 200.0])
+    fit = rb.observed_order(x, 3.0 * x ** -2.0)
+    assert fit["order"] == pytest.approx(2.0, abs=1e-12) and fit["order_sigma"] < 1e-10 and fit["converges"]
+    floored = rb.observed_order(x, 0.02 + 50.0 * x ** -1.5)
+    assert floored["floor"] == pytest.approx(0.02, rel=1e-6) and floored["order_with_floor"] == pytest.approx(1.5)
+    flat = rb.observed_order(x[:3], [0.3, 0.31, 0.29])
+    assert not flat["converges"]
+    assert "does not converge" in rb.verdict("ke", flat)
+    assert "too few" in rb.verdict("ke", rb.observed_order(x[:2], [0.2, 0.1]))
+
+
+def test_predicted_cost_grows_like_n_to_the_three_halves():
+    cost = rb.predicted_seconds([(1250, 3.0), (5000, 3.0), (20000, 3.0)], 1000.0, 0.2, 1e6)
+    assert cost[1] / cost[0] == pytest.approx(8.0) and cost[2] / cost[1] == pytest.approx(8.0)
+
+
+def test_coarse_comparison(tmp_path, grid):
+    """The CI comparison [book 5.10, Fig. 5.12]: both mirrors from the book's initial rolls for 200 time units at
+    N = 450 and 1250 (dynamic also at 5000). The KE history's distance from the grid's falls with N; both mirrors
+    keep every particle's mass, stay finite and positive, and close their energy budget to 5 %; the rows carry
+    every column in CSV and JSON."""
+    runs = [(450, 3.0), (1250, 3.0)]
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
+             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
+    report = rb.compare(runs, ("static", "dynamic"), "rigid", "rest", 0.2, 200.0, 100, tmp_path, progress=False,
+                        echo=lambda *_: None)
+    big = rb.run_spam(5000, 3.0, grid, "dynamic", "rest", 0.2, 200.0, progress=False)["row"]
+    spam = [r for r in report["rows"] if r["solver"] == "spam"]
+    assert len(spam) == 4
+    dynamic = sorted((r for r in spam if r["walls"] == "dynamic"), key=lambda r: r["N"]) + [big]
+    difference = [r["ke_history_difference"] for r in dynamic]
+    assert difference[0] > difference[1] > difference[2], difference
+    for r in spam + [big]:
+        assert r["mass_drift"] == 0.0
+        assert math.isfinite(r["ke_book"]) and r["ke_book"] > 0
+        # sampled once per book time unit, the wall powers' particle-scale oscillations limit the trapezoid
+        # rule to about 2 % here (sampled every step, the account closes like dt^2: test_energy_budget_closes)
+        assert abs(r["budget_residual"]) < 0.05
+        assert 0.5 < r["nusselt_bottom"] < 3.0
+    with open(tmp_path / "rows.csv") as fh:
+        header = next(csv.reader(fh))
+    assert set(rb.COLUMNS) <= set(header)
+    data = json.loads((tmp_path / "comparison.json").read_text())
+    assert all(set(rb.COLUMNS) <= set(r) for r in data["rows"])
+    assert data["work_precision"] and {"solver", "wall_seconds", "ke_error"} <= set(data["work_precision"][0])
+    assert (tmp_path / "work_precision.png").is_file() and (tmp_path / "ke_history.png").is_file()
