@@ -14,6 +14,7 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig3.7": ("spam.reproduce:figure_3_7", "adiabatic atmosphere density profiles, SPAM = MD (book 3.14)"),
     "fig3.8": ("spam.reproduce:figure_3_8", "isothermal atmosphere density profile (book 3.15)"),
     "fig5.9": ("spam.reproduce:figure_5_9", "shear stress and energy of the sheared Lucy fluid (book 5.9)"),
+    "fig8.3": ("spam.reproduce:figure_8_3", "tensile instability of a stretched lattice and its remedies (book 8.3)"),
     "fig9.1": ("continuum.fe.reproduce:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
     "fig9.7": ("continuum.fe.reproduce:figure_9_7", "FE penetration of a plate by a rigid ball (book 9.10)"),
     "fig2.10": ("continuum.fd.reproduce:figure_2_10", "Rayleigh-Benard grid solution, periodic and rigid sides (book 2.12)"),

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -524,7 +525,7 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
         if json_path:
             write_json(json_path, report)
         for label, (t, ke) in histories.items():
-            write_csv(out / f"ke_history-{label.replace(' ', '_').replace(',', '')}.csv",
+            write_csv(out / f"ke_history-{re.sub(r'[^A-Za-z0-9.]+', '-', label).strip('-')}.csv",
                       [{"t_book": a, "ke_book": b} for a, b in zip(t, ke)])
         if spam_rows:
             plots(out, histories, grid, rows, report["work_precision"])

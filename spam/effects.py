@@ -59,6 +59,13 @@ EFFECTS: dict[str, Effect] = {
          "linear": Key(float, 1.0, "coefficient alpha of the linear term (book: 1)", check=non_negative),
          "quadratic": Key(float, 1.0, "coefficient beta of the quadratic term (book: 1)", check=non_negative)},
         adds=("acceleration", "energy_rate")),
+    "artificial_stress": Effect(
+        "Monaghan's (2000) artificial stress against the tensile instability, beyond the book (cited in 8.3): "
+        "R_ij (w_ij / w(dp))^n added to the pair pressure, R_i = epsilon |P_i| / rho_i^2 where P_i < 0",
+        {"epsilon": Key(float, 0.2, "strength epsilon (Monaghan: 0.2)", check=positive),
+         "n": Key(float, 4.0, "exponent n (Monaghan: 4)", check=positive),
+         "spacing": Key(float, 0.0, "particle spacing dp (0: the initial lattice's)", check=non_negative)},
+        adds=("acceleration", "energy_rate")),
     "xsph": Effect(
         "Monaghan's averaged velocity for the particle motion, r_dot = <v> [book 8.3, 8.4]", {},
         needs=("v_average",), adds=("position_rate",)),

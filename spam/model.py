@@ -9,7 +9,7 @@ import numpy as np
 from spam import eos
 from spam.boundaries import AXES, Boundaries, Wall
 from spam.effects import needed_fields
-from spam.kernels import KERNELS, normalisation
+from spam.kernels import KERNELS, kernel as kernel_value, normalisation
 
 
 @dataclass
@@ -40,6 +40,9 @@ class Model:
     av_form: str = ""
     av_linear: float = 0.0
     av_quadratic: float = 0.0
+    art_epsilon: float = 0.0
+    art_n: float = 4.0
+    art_w: float = 1.0  # w(dp), the weight at the initial spacing
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     extra: dict = field(default_factory=dict)
 
@@ -85,6 +88,18 @@ def boundaries_from_scene(scene) -> Boundaries:
     return Boundaries(kinds=kinds, lower=lower, upper=upper, walls=tuple(walls), shear_rate=b.shear_rate)
 
 
+def initial_spacing(scene) -> float:
+    """Nearest-neighbour distance of the scene's initial lattice."""
+    from spam.lattices import TRIANGULAR_SPACING
+
+    ini = scene.initial
+    if ini.spacing:
+        return ini.spacing
+    if ini.lattice == "triangular":
+        return TRIANGULAR_SPACING / np.sqrt(ini.density)
+    return ini.density ** (-1.0 / scene.domain.dimension)
+
+
 def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     dim = scene.domain.dimension
     res, mat, eff = scene.resolution, scene.material, scene.effects
@@ -112,4 +127,9 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
         m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
     if av:
         m.av_form, m.av_linear, m.av_quadratic = av.form, av.linear, av.quadratic
+    if "artificial_stress" in eff:
+        art = eff.artificial_stress
+        spacing = art.spacing or initial_spacing(scene)
+        m.art_epsilon, m.art_n = art.epsilon, art.n
+        m.art_w = float(kernel_value(m.kernel, m.norm, m.h, spacing)[0])
     return m

@@ -84,7 +84,7 @@ def gradients(x, v, T, rho, mass, nb, count, kind, norm, h, periodic, length, sh
 
 @numba.njit(cache=True, parallel=True)
 def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h, periodic, length,
-           shear_rate, av_linear, av_quadratic, core_eps, core_sigma, is_ghost_mirror,
+           shear_rate, av_linear, av_quadratic, core_eps, core_sigma, is_ghost_mirror, art_R, art_n, art_w,
            acc, e_dot, core_energy, mirror_energy, virial):
     """Motion and energy equations [book 3.9]:
 
@@ -96,7 +96,9 @@ def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h,
     them has zero length). Pair artificial viscosity [book 3.13] adds -2 DeltaP_ij/rho_ij^2 for approaching
     pairs; the core potential eps (1 - r^2/sigma^2)^4 [book 3.14] adds its repulsion. Per-particle core
     energies (half of each pair, images split out) and the pair virial 1/2 sum_j r_ij (x) F_ij (for the
-    pressure tensor P V = sum m v v + virial) are accumulated when their arrays are non-empty.
+    pressure tensor P V = sum m v v + virial) are accumulated when their arrays are non-empty. Monaghan's
+    artificial stress (2000; cited in book 8.3) adds -(R_i + R_j) (w_ij / w(dp))^n to the pair stress, with
+    R_i = epsilon |P_i| / rho_i^2 where P_i < 0 (`art_R`, zero length when off; art_w = w(dp)).
     """
     n, dim = acc.shape
     tensor = s_tensor.size > 0
@@ -107,7 +109,8 @@ def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h,
     core = core_eps != 0.0
     want_core_energy = core_energy.size > 0
     want_virial = virial.size > 0
-    if dim == 2 and iso and not (tensor or pair_av or core or want_core_energy or want_virial):
+    art = art_R.size > 0
+    if dim == 2 and iso and not (tensor or pair_av or core or want_core_energy or want_virial or art):
         _isotropic_forces_2d(x, v, mass, s_iso, q, nb, count, kind, norm, h, periodic, length, shear_rate, acc, e_dot)
         return
     n_real = n
@@ -149,6 +152,8 @@ def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h,
                         u = vr * dw_r
                         dP = av_linear * m_ij * h * c_ij * u + av_quadratic * m_ij * m_ij * h * h / rho_ij * u * u
                         s_pair -= 2.0 * dP / (rho_ij * rho_ij)
+                if art:
+                    s_pair -= (art_R[i] + art_R[j]) * (w / art_w) ** art_n
                 for a in range(dim):
                     t = s_pair * grad[a]
                     if tensor:

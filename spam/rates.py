@@ -193,10 +193,12 @@ class Rates:
         mirror_e = np.empty(N) if with_energies and m.core_eps else EMPTY1
         virial = np.empty((N, D, D)) if with_energies else EMPTY3
         pair_av = m.av_form == "pair"
+        art_R = m.art_epsilon * np.maximum(-P, 0.0) * inv_rho2 if m.art_epsilon else EMPTY1
         passes.forces(X, v_all, mass, rho_all, s_iso, s_tensor, q, sound, nb, count, m.kernel, m.norm, m.h,
                       self.periodic, self.length, self.shear_rate,
                       m.av_linear if pair_av else 0.0, m.av_quadratic if pair_av else 0.0,
-                      m.core_eps, m.core_sigma, ghost_mirror, acc, e_dot, core_e, mirror_e, virial)
+                      m.core_eps, m.core_sigma, ghost_mirror, art_R, m.art_n, m.art_w,
+                      acc, e_dot, core_e, mirror_e, virial)
         self.calls["forces"] += 1
 
         # body terms

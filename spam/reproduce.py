@@ -1,4 +1,4 @@
-"""Book figures made by the particle solvers: `spamcv reproduce fig1.7|fig3.7|fig3.8|fig5.9`.
+"""Book figures made by the particle solvers: `spamcv reproduce fig1.7|fig3.7|fig3.8|fig5.9|fig8.3`.
 
 Each function runs the book's scene from data/scenes/ (with `quick`, the shorter CI variant the tests use),
 writes a PNG and the CSV behind it, and returns the quantities compared with the book.
@@ -122,4 +122,35 @@ def figure_5_9(out: Path, quick: bool) -> list[dict]:
     late = (e > 0.9) & (e < 1.1)
     if late.any():
         entries.append(book_entry("shear stress at energy 1.0 per particle", 0.25, stress[late].mean()))
+    return entries
+
+
+def figure_8_3(out: Path, quick: bool) -> list[dict]:
+    """Kinetic energy of the tensile-instability lattice [book 8.3, Fig. 8.3]: seeds 2^n / 10^6 (n = 1..8; quick:
+    n = 4) without a remedy, and the n = 4 seed with each remedy."""
+    from spam import stability
+
+    seeds = [2.0 ** 4 / 1e6] if quick else [2.0 ** n / 1e6 for n in range(1, 9)]
+    runs = [stability.run("none", s, progress=True) for s in seeds]
+    runs += [stability.run(name, 1.6e-5, progress=True) for name in stability.REMEDIES if name != "none"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    rows = []
+    for r in runs:
+        label = f"seed {r['seed']:.1e}" if r["remedy"] == "none" else f"{r['remedy']} (seed {r['seed']:.1e})"
+        ax.semilogy(r["time"], r["kinetic"], "-" if r["remedy"] == "none" else "--", label=label)
+        rows += [{"remedy": r["remedy"], "seed": r["seed"], "time": t, "kinetic": k}
+                 for t, k in zip(r["time"], r["kinetic"])]
+    ax.set(xlabel="t", ylabel="kinetic energy", title="Book Fig. 8.3: tensile instability, 1 % biaxial tension")
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(out / "fig8.3-kinetic-energy.png", dpi=120)
+    plt.close(fig)
+    write_csv(out / "fig8.3-kinetic-energy.csv", rows)
+    rates = [r["growth_rate"] for r in runs if r["remedy"] == "none"]
+    entries = [book_entry("growth rate without a remedy (mean over seeds)", 0.14, float(np.mean(rates)),
+                          "book: of the order of the Einstein frequency; SPEC B.22.3 measured 0.13-0.15")]
+    for r in runs:
+        if r["remedy"] != "none":
+            entries.append(book_entry(f"{r['remedy']}: growth rate", float("nan"), r["growth_rate"],
+                                      f"largest KE / initial = {r['growth']:.3g}"))
     return entries

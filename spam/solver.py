@@ -71,6 +71,8 @@ SCHEMA = {
         "temperature": Key(list, [], "[T_bottom, T_top]: temperature linear in y instead of a uniform e (ideal gas)",
                            item=float),
         "file": Key(str, "", "npz file with x (and v) for lattice = 'file'"),
+        "kick": Key(list, [], "[particle, v_x, v_y(, v_z)]: give one particle this velocity (the seed of the "
+                              "tensile-instability test, book 8.3)", item=float),
     },
     "resolution": {
         "kernel": Key(str, "lucy", "weight function", choices=tuple(KERNELS)),
@@ -153,6 +155,8 @@ def initial_velocities(scene, x, uniform) -> np.ndarray:
         dom = scene.domain
         v[:, 0], v[:, 1] = roll_velocity(x[:, 0], x[:, 1], dom.lower, dom.upper, ini.velocity,
                                          ini.velocity_amplitude, periodic=scene.boundaries.x == "periodic")
+    if ini.kick:
+        v[int(ini.kick[0])] = ini.kick[1:]
     if ini.kinetic_energy:
         ke = 0.5 * scene.material.mass * (v * v).sum()
         if ke == 0:
@@ -284,6 +288,12 @@ def check(scene):
     if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
         raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
                          f"gas in 2 or 3 dimensions")
+    if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < len(initial_positions(scene, _random(scene)))
+                     or ini.kick[0] != int(ini.kick[0])):
+        raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "
+                         f"components], the index a particle's")
+    if "artificial_stress" in eff and "pressure" not in eff:
+        raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
     if ini.velocity in ROLLS and dim != 2:
         raise SceneError(f"key 'initial.velocity' = {ini.velocity!r}: roll patterns are two-dimensional")
     # the particles themselves: inside the domain wherever the boundary is not open
