@@ -335,6 +335,12 @@ class Ghosts:
         g = grad_v[self.twin] * self.sign[:, :, None] * self.v_scale[:, None, :]
         return np.concatenate([grad_v, g])
 
+    def deviator(self, s: np.ndarray) -> np.ndarray:
+        """2D stress deviators (s_xx, s_xy) of the images [book 9.7]."""
+        from spam.solids.stress import mirror_deviator
+
+        return mirror_deviator(s, self.twin, self.sign)
+
     def temperature_gradient(self, grad_T: np.ndarray) -> np.ndarray:
         g = grad_T[self.twin] * self.sign * self.T_scale[:, None]
         return np.concatenate([grad_T, g])

@@ -31,8 +31,13 @@ def diagnostics(model, fields: dict) -> dict:
     gravitational = -float((m[:, None] * x * model.gravity).sum()) if model.gravity is not None else 0.0
     core = float(fields["core_energy"].sum()) if fields["core_energy"].size else 0.0
     mirror = float(fields["mirror_energy"].sum()) if fields["mirror_energy"].size else 0.0
+    elastic = 0.0
+    if "deviator" in fields:  # stored shear energy, sum of m/rho (s_xx^2 + s_xy^2) / (2 eta) [book 9.7]
+        s = fields["deviator"][:n]
+        elastic = float((m / fields["rho"][:n] * (s[:, 0] ** 2 + s[:, 1] ** 2)).sum()) / (2.0 * model.elastic_eta)
+        out["elastic"] = elastic
     out.update(kinetic=kinetic, internal=internal, gravitational=gravitational, core=core, mirror=mirror,
-               total=kinetic + internal + gravitational + core + mirror)
+               total=kinetic + internal + gravitational + core + mirror + elastic)
     if "boundary_heat" in fields:
         for c, (heat, work) in enumerate(zip(fields["boundary_heat"], fields["boundary_work"])):
             if b.kinds[c // 2] in ("mirror", "fixed"):

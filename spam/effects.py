@@ -45,7 +45,9 @@ EFFECTS: dict[str, Effect] = {
         "relaxation drag -v/tau [book 2.3, 3.14]",
         {"tau": Key(float, doc="relaxation time", check=positive),
          "start": Key(float, 0.0, "time from which the damping acts (an undamped phase first, book 5.3)",
-                      check=non_negative)},
+                      check=non_negative),
+         "frame": Key(str, "lab", "drag relative to the lab, -v/tau, or to the local stream velocity, "
+                                  "-(v - <v>)/tau (book 9.7)", choices=("lab", "stream"))},
         adds=("acceleration",)),
     "core": Effect(
         "pair core repulsion phi = epsilon (1 - r^2/sigma^2)^4 for r < sigma [book 3.14, 3.15, 5.3]",
@@ -66,6 +68,28 @@ EFFECTS: dict[str, Effect] = {
          "n": Key(float, 4.0, "exponent n (Monaghan: 4)", check=positive),
          "spacing": Key(float, 0.0, "particle spacing dp (0: the initial lattice's)", check=non_negative)},
         adds=("acceleration", "energy_rate")),
+    "elasticity": Effect(
+        "hypoelastic stress deviator s, s_dot = 2 eta (eps_dot - tr(eps_dot) I / 2), sigma = -P I + s; 2D "
+        "[book 8.6, 9.7]",
+        {"shear_modulus": Key(float, doc="shear modulus eta (Lame constant; book 9.7: 1/2)", check=positive)},
+        needs=("grad_v",), adds=("acceleration", "stress_rate")),
+    "jaumann": Effect(
+        "Jaumann rotation of the stress deviator, (-2 omega s_xy, 2 omega s_xx) [book 8.6, 8.8]; needs elasticity",
+        {}, needs=("grad_v",), adds=("stress_rate",)),
+    "plasticity": Effect(
+        "perfectly plastic yield by radial return of the deviator, the rule shared with the finite elements "
+        "[book 2.9, 9.7, 9.13]; needs elasticity",
+        {"yield_stress": Key(float, doc="yield strength Y", check=positive),
+         "rule": Key(str, "shear", "yield invariant: shear (book 9.13, sigma_xx = 2 Y in tension) or "
+                                   "longitudinal_2d (book 2.9)", choices=("shear", "longitudinal_2d"))},
+        adds=("stress_rate",)),
+    "tensile_failure": Effect(
+        "tensile failure: where the mean stress -P exceeds the limit, the particle carries no stress and its "
+        "deviator (and continuity density) is reset [book 9.13]",
+        {"stress": Key(float, doc="tensile strength sigma_tensile", check=positive),
+         "density": Key(float, 0.0, "stress-free density to reset a continuity density to (0: material.rho0)",
+                        check=non_negative)},
+        adds=("acceleration",)),
     "xsph": Effect(
         "Monaghan's averaged velocity for the particle motion, r_dot = <v> [book 8.3, 8.4]", {},
         needs=("v_average",), adds=("position_rate",)),
@@ -76,11 +100,13 @@ def effect_schemas() -> dict:
     return {name: e.schema for name, e in EFFECTS.items()}
 
 
-def needed_fields(listed, artificial_viscosity_form: str | None = None) -> set:
+def needed_fields(listed, artificial_viscosity_form: str | None = None, damping_frame: str = "lab") -> set:
     """Intermediate fields required by the listed effects."""
     needs = set()
     for name in listed:
         needs |= set(EFFECTS[name].needs)
     if artificial_viscosity_form == "particle":
         needs.add("div_v")
+    if damping_frame == "stream":
+        needs.add("v_average")
     return needs

@@ -40,6 +40,13 @@ class Model:
     av_form: str = ""
     av_linear: float = 0.0
     av_quadratic: float = 0.0
+    damping_stream: bool = False
+    elastic_eta: float = 0.0  # shear modulus of the elastic deviator (0: no elasticity effect)
+    jaumann: bool = False
+    yield_stress: float = 0.0
+    yield_rule: int = 1
+    tensile_stress: float = 0.0
+    failure_density: float = 1.0
     art_epsilon: float = 0.0
     art_n: float = 4.0
     art_w: float = 1.0  # w(dp), the weight at the initial spacing
@@ -111,7 +118,8 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
         dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
         mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
         boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
-        needs=frozenset(needed_fields(listed, av.form if av else None)), frozen=frozen,
+        needs=frozenset(needed_fields(listed, av.form if av else None,
+                                      eff.damping.frame if "damping" in eff else "lab")), frozen=frozen,
     )
     if "viscosity" in eff:
         m.eta, m.nu = eff.viscosity.eta, eff.viscosity.nu
@@ -122,7 +130,16 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     if "gravity" in eff:
         m.gravity = np.asarray(eff.gravity.g, dtype=float)
     if "damping" in eff:
-        m.tau, m.damping_start = eff.damping.tau, eff.damping.start
+        m.tau, m.damping_start, m.damping_stream = eff.damping.tau, eff.damping.start, eff.damping.frame == "stream"
+    if "elasticity" in eff:
+        from spam.solids.plasticity import RULES
+
+        m.elastic_eta, m.jaumann = eff.elasticity.shear_modulus, "jaumann" in eff
+        if "plasticity" in eff:
+            m.yield_stress, m.yield_rule = eff.plasticity.yield_stress, RULES[eff.plasticity.rule]
+    if "tensile_failure" in eff:
+        m.tensile_stress = eff.tensile_failure.stress
+        m.failure_density = eff.tensile_failure.density or mat.rho0
     if "core" in eff:
         m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
     if av:

@@ -21,6 +21,7 @@ from spam import eos, passes
 from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
 from spam.model import Model
 from spam.neighbours import CellList, wrap
+from spam.solids.stress import deviator_rate, yield_and_fail
 from spam.threads import threads_for
 
 EMPTY1 = np.zeros(0)
@@ -40,7 +41,9 @@ class Rates:
         self.D = D
         self.col_e = 2 * D if model.evolves_energy else -1
         self.col_rho = 2 * D + (1 if model.evolves_energy else 0) if model.continuity else -1
-        self.ncomp = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0)
+        self.col_s = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0) if model.elastic_eta > 0 else -1
+        self.ncomp = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0) + (2 if self.col_s >= 0 else 0)
+        self.failed = np.zeros(0, dtype=np.bool_)  # particles that failed in tension at the last evaluation
         self.periodic = b.periodic
         self.any_periodic = bool(self.periodic.any())
         self.length = np.where(self.periodic, b.length, 1.0)
@@ -53,7 +56,7 @@ class Rates:
         self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
         self.y_centre = 0.5 * (b.lower[1] + b.upper[1]) if b.sheared else 0.0
         self.has = set(model.effects)
-        self.tensor = "viscosity" in self.has
+        self.tensor = "viscosity" in self.has or "elasticity" in self.has
         self.reflection_energy = 0.0  # energy added by particles reflected at mirrors, summed over the run
         self.calls = Counter()  # pass name -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
@@ -72,6 +75,14 @@ class Rates:
         reflecting walls [book 5.2, 5.4; SPEC A.13.1]."""
         D = self.D
         y[:, :D] = self.positions(y, t)
+        if self.col_s >= 0:  # perfectly plastic yield and tensile failure of the stress deviator [book 9.7, 9.13]
+            m = self.m
+            s = np.ascontiguousarray(y[:, self.col_s:self.col_s + 2])
+            failed = self.failed if self.failed.size == y.shape[0] else np.zeros(y.shape[0], dtype=np.bool_)
+            yield_and_fail(s, failed, m.yield_stress, m.yield_rule)
+            y[:, self.col_s:self.col_s + 2] = s
+            if self.col_rho >= 0:
+                y[failed, self.col_rho] = m.failure_density
         if self.ghosts is not None:
             x, v = y[:, :D].copy(), y[:, D:2 * D].copy()
             self.ghosts.bounce(x, v)
@@ -157,20 +168,34 @@ class Rates:
             P_force = np.zeros(M)
         else:
             P_force = P.copy()
+        if m.tensile_stress > 0:  # tensile failure: no stress where the mean stress -P exceeds it [book 9.13]
+            broken = -P > m.tensile_stress
+            P_force[broken] = 0.0
+            self.failed = broken[:N]
         if m.av_form == "particle":
             div_v = self._extend("scalar", -rho_dot / rho)
             compress = np.minimum(div_v, 0.0)
             P_force += rho_all * (m.av_linear * m.h * sound * (-compress) + m.av_quadratic * m.h**2 * compress**2)
         inv_rho2 = 1.0 / (rho_all * rho_all)
         if self.tensor:
-            gv = self._extend("velocity_gradient", grad_v)
-            eta = m.eta if m.eta > 0 else m.nu * rho_all
-            eta = np.broadcast_to(eta, (M,))
-            lam = (m.lambda_ if m.lambda_ is not None else (-eta if D == 2 else -2.0 * eta / 3.0)) \
-                if D > 1 else np.zeros(M)
-            div = np.trace(gv, axis1=1, axis2=2)
-            sigma = (np.asarray(lam) * div - P_force)[:, None, None] * np.eye(D) + \
-                eta[:, None, None] * (gv + gv.transpose(0, 2, 1))
+            sigma = -P_force[:, None, None] * np.eye(D)
+            if "viscosity" in self.has:
+                gv = self._extend("velocity_gradient", grad_v)
+                eta = m.eta if m.eta > 0 else m.nu * rho_all
+                eta = np.broadcast_to(eta, (M,))
+                lam = (m.lambda_ if m.lambda_ is not None else (-eta if D == 2 else -2.0 * eta / 3.0)) \
+                    if D > 1 else np.zeros(M)
+                div = np.trace(gv, axis1=1, axis2=2)
+                sigma = sigma + (np.asarray(lam) * div)[:, None, None] * np.eye(D) + \
+                    eta[:, None, None] * (gv + gv.transpose(0, 2, 1))
+            if self.col_s >= 0:  # the elastic-plastic deviator, zero where the material failed [book 9.7, 9.13]
+                s_all = self._extend("deviator", np.ascontiguousarray(y[:, self.col_s:self.col_s + 2]))
+                if m.tensile_stress > 0:
+                    s_all[broken] = 0.0
+                sigma[:, 0, 0] += s_all[:, 0]
+                sigma[:, 1, 1] -= s_all[:, 0]
+                sigma[:, 0, 1] += s_all[:, 1]
+                sigma[:, 1, 0] += s_all[:, 1]
             s_tensor = np.ascontiguousarray(sigma * inv_rho2[:, None, None])
             s_iso = EMPTY1
             self.allocated.add("stress")
@@ -205,9 +230,9 @@ class Rates:
         if m.gravity is not None:
             acc += m.gravity
         if m.tau and t >= m.damping_start:
-            acc -= v / m.tau
+            acc -= (v - v_avg if m.damping_stream else v) / m.tau
         dy = np.empty((N, self.ncomp))
-        dy[:, :D] = v_avg if v_avg.size else v
+        dy[:, :D] = v_avg if "xsph" in self.has else v
         if self.shear_rate:
             dy[:, 0] += self.shear_rate * (x[:, 1] - self.y_centre)
             acc[:, 0] -= self.shear_rate * v[:, 1]
@@ -216,6 +241,9 @@ class Rates:
             dy[:, self.col_e] = e_dot
         if self.col_rho >= 0:
             dy[:, self.col_rho] = rho_dot
+        if self.col_s >= 0:
+            deviator_rate(grad_v, np.ascontiguousarray(y[:, self.col_s:self.col_s + 2]), m.elastic_eta, m.jaumann,
+                          dy[:, self.col_s:self.col_s + 2])
         if m.frozen:  # fixed wall particles keep their place and their wall values
             dy[N - m.frozen:] = 0.0
         out = {"dy": dy, "rho": rho, "P": P[:N], "e": e_int[:N], "sound": sound[:N], "x": x, "v": v,
@@ -233,6 +261,8 @@ class Rates:
             out["virial"] = virial
         if self.tensor:
             out["stress"] = s_tensor[:N] * (rho * rho)[:, None, None]
+        if self.col_s >= 0:
+            out["deviator"] = y[:, self.col_s:self.col_s + 2]
         if T is not None:
             out["T"] = T
         return out

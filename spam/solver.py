@@ -292,6 +292,13 @@ def check(scene):
                      or ini.kick[0] != int(ini.kick[0])):
         raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "
                          f"components], the index a particle's")
+    for name in ("jaumann", "plasticity"):
+        if name in eff and "elasticity" not in eff:
+            raise SceneError(f"effect '{name}' acts on the elastic stress deviator: list effect 'elasticity' too")
+    if "elasticity" in eff and dim != 2:
+        raise SceneError(f"effect 'elasticity' is two-dimensional (domain.dimension = {dim})")
+    if "tensile_failure" in eff and "pressure" not in eff:
+        raise SceneError("effect 'tensile_failure' tests the mean stress -P: list effect 'pressure' too")
     if "artificial_stress" in eff and "pressure" not in eff:
         raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
     if ini.velocity in ROLLS and dim != 2:
