@@ -5,6 +5,9 @@ Potentials phi(r), zero beyond their range:
 * ``kernel``      phi = epsilon w(r), a SPAM weight function as pair potential: with P = rho^2/2, SPAM is this MD
                   (the Lucy-fluid isomorphism, book 3.11)
 * ``polynomial``  phi = epsilon (1 - r^2/sigma^2)^4, the book's short-ranged repulsion (1.9: epsilon = 100, sigma = 1)
+* ``mn``          phi_{m,n} = epsilon {[m/(n-m)] (2 - r^2)^n - [n/(n-m)] (2 - r^2)^m} for r < sqrt(2) (r in units of
+                  sigma), minimum -epsilon at r = sigma, phi''(sigma) = 4 n m epsilon / sigma^2; the "standard
+                  molecular dynamics" of chapter 9 uses (m, n) = (4, 8) [book 9.3]
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from spam.threads import threads_for
 from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
 from spam.effects import EFFECTS
 
-POTENTIALS = ("kernel", "polynomial")
+POTENTIALS = ("kernel", "polynomial", "mn")
 
 SCHEMA = {
     **{k: v for k, v in spam_solver.SCHEMA.items() if k not in ("scene", "resolution", "effects", "material")},
@@ -32,13 +35,15 @@ SCHEMA = {
         "sigma": Key(float, 1.0, "range of the polynomial potential", check=positive),
         "kernel": Key(str, "lucy", "weight function used as potential (kind = 'kernel')", choices=tuple(KERNELS)),
         "h": Key(float, 3.0, "range of the kernel potential", check=positive),
+        "m": Key(float, 4.0, "attractive power m of phi_{m,n} (kind = 'mn'; book 9.3: 4)", check=positive),
+        "n": Key(float, 8.0, "repulsive power n > m of phi_{m,n} (book 9.3: 8)", check=positive),
     },
     "effects": Table({k: EFFECTS[k].schema for k in ("gravity", "damping")}, "external forces"),
 }
 
 
 @numba.njit(cache=True, parallel=True)
-def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, norm, h, acc, energy, virial):
+def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, norm, h, pm, pn, acc, energy, virial):
     """a_i = -(1/m_i) sum_j phi'(r_ij) r_ij / r_ij; energy_i = 1/2 sum_j phi; virial_i = 1/2 sum_j r_ij F_ij."""
     n, dim = acc.shape
     sig2 = sigma * sigma
@@ -54,11 +59,17 @@ def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, n
             if kind == 0:
                 w, dw_r, _ = kernel(kkind, norm, h, np.sqrt(r2))
                 phi, minus_dphi_r = eps * w, -eps * dw_r
-            else:
+            elif kind == 1:
                 if r2 >= sig2:
                     continue
                 u = 1.0 - r2 / sig2
                 phi, minus_dphi_r = eps * u * u * u * u, 8.0 * eps / sig2 * u * u * u
+            else:
+                u = 2.0 - r2 / sig2
+                if u <= 0.0:
+                    continue
+                phi = eps * (pm * u ** pn - pn * u ** pm) / (pn - pm)
+                minus_dphi_r = 2.0 * eps * pn * pm / ((pn - pm) * sig2) * (u ** (pn - 1.0) - u ** (pm - 1.0))
             e_i += 0.5 * phi
             for a in range(dim):
                 f = minus_dphi_r * dx[a]
@@ -84,7 +95,8 @@ class PairRates:
         self.kkind = KERNELS[pot.kernel]
         self.h = pot.h
         self.norm = normalisation(self.kkind, self.D, pot.h)
-        self.range = pot.h if pot.kind == "kernel" else pot.sigma
+        self.pm, self.pn = pot.m, pot.n
+        self.range = range_of(pot)
         self.periodic = self.b.periodic
         self.length = np.where(self.periodic, self.b.length, 1.0)
         self.cells = CellList(self.D, self.range, self.b.lower, self.b.upper, self.periodic)
@@ -109,7 +121,7 @@ class PairRates:
         acc, energy = np.empty((N, D)), np.empty(N)
         virial = np.empty((N, D, D)) if with_energies else np.zeros((0, 0, 0))
         pair_forces(x, self.mass, nb, count, self.periodic, self.length, self.kind, self.eps, self.sigma,
-                    self.kkind, self.norm, self.h, acc, energy, virial)
+                    self.kkind, self.norm, self.h, self.pm, self.pn, acc, energy, virial)
         self.calls["forces"] += 1
         if self.gravity is not None:
             acc += self.gravity
@@ -134,6 +146,12 @@ class _MDModel:
     def __init__(self, rates):
         self.mass, self.boundaries, self.dim, self.gravity = rates.mass, rates.b, rates.D, rates.gravity
         self.n, self.h = rates.mass.size, rates.range
+        self.n_mobile, self.frozen = self.n, 0
+
+
+def range_of(potential) -> float:
+    """Cut-off distance of the potential."""
+    return {"kernel": potential.h, "polynomial": potential.sigma, "mn": np.sqrt(2.0) * potential.sigma}[potential.kind]
 
 
 def check(scene):
@@ -141,7 +159,9 @@ def check(scene):
     kinds = [getattr(scene.boundaries, "xyz"[a]) for a in range(dim)]
     if any(k not in ("periodic", "open") for k in kinds):
         raise SceneError(f"boundaries {kinds!r}: molecular dynamics supports 'periodic' and 'open' here")
-    cutoff = scene.potential.h if scene.potential.kind == "kernel" else scene.potential.sigma
+    cutoff = range_of(scene.potential)
+    if scene.potential.kind == "mn" and scene.potential.n <= scene.potential.m:
+        raise SceneError(f"key 'potential.n' = {scene.potential.n!r}: must exceed potential.m = {scene.potential.m!r}")
     for a, k in enumerate(kinds):
         L = scene.domain.upper[a] - scene.domain.lower[a]
         if k == "periodic" and cutoff > 0.5 * L:
