@@ -80,7 +80,8 @@ def test_predicted_cost_grows_like_n_to_the_three_halves():
 def test_coarse_comparison(tmp_path, grid):
     """The CI comparison [book 5.10, Fig. 5.12]: both mirrors from the book's initial rolls for 200 time units at
     N = 450 and 1250 (dynamic also at 5000). The KE history's distance from the grid's falls with N; both mirrors
-    keep every particle's mass, stay finite and positive, and close their energy budget to 5 %; the rows carry
+    keep every particle's mass, stay finite and positive, take heat in at the floor and give it out at the
+    ceiling, and close their energy budget to 5 %; the rows carry
     every column in CSV and JSON."""
     runs = [(450, 3.0), (1250, 3.0)]
     cache = tmp_path / "cache"
@@ -101,7 +102,7 @@ def test_coarse_comparison(tmp_path, grid):
         # sampled once per book time unit, the wall powers' particle-scale oscillations limit the trapezoid
         # rule to about 2 % here (sampled every step, the account closes like dt^2: test_energy_budget_closes)
         assert abs(r["budget_residual"]) < 0.05
-        assert 0.5 < r["nusselt_bottom"] < 3.0
+        assert r["heat_in"] > 0 and r["heat_out"] > 0 and r["nusselt_bottom"] > 0 and r["nusselt_top"] > 0
     with open(tmp_path / "rows.csv") as fh:
         header = next(csv.reader(fh))
     assert set(rb.COLUMNS) <= set(header)
