@@ -6,8 +6,8 @@ VENV := .venv/bin
 setup:
 	@bash scripts/bootstrap.sh
 
-run: setup          ## the main job on its default scene, with a result table
-	$(VENV)/spamcv run data/scenes/book-5.9-periodic-shear-flow.toml --out runs/book-5.9
+run: setup          ## the main job: SPAM against the grid on Rayleigh-Benard (book 5.10), the quick sweep
+	$(VENV)/spamcv compare rayleigh-benard --quick --out runs/compare-rayleigh-benard-quick
 
 test: setup         ## the test suite (what CI runs)
 	$(VENV)/python -m pytest -m "not slow" -q

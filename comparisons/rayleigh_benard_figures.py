@@ -89,11 +89,12 @@ def figure_5_10(out: Path, quick: bool) -> list[dict]:
         run = json.loads((target / report["run_dirs"][label] / "result.json").read_text())
         state = np.load(target / report["run_dirs"][label] / run["snapshots"][-1]["npz"])
         x, v = state["x"], state["v"]
-        scale = rb.H0 / (x[:, 1].max() - x[:, 1].min() + 1.0)
+        scale = rb.H0 / rb.box_height(x.shape[0])
         ax.plot(x[:, 0], x[:, 1], ".", ms=1.5, color="0.6")
         step = max(1, x.shape[0] // 1250)
+        longest = float(np.sqrt((v ** 2).sum(axis=1)).max())
         ax.quiver(x[::step, 0], x[::step, 1], v[::step, 0], v[::step, 1], angles="xy", scale_units="xy",
-                  scale=0.01 / scale, width=0.002)
+                  scale=longest / (2.5 * np.sqrt(step)), width=0.002)
         ax.set_aspect("equal")
         ax.set_title(f"{walls} mirror, N = {x.shape[0]}, t = {run['snapshots'][-1]['time'] * scale:.0f}, "
                      f"KE = {spam[walls]['ke_book']:.3g} (grid {report['grid']['ke_book']:.3g})")
