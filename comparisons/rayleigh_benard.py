@@ -358,12 +358,15 @@ def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
 
 def observed_order(x, err) -> dict:
     """Fit |err| = C x^(-p) (x = N^(1/2), a resolution): p, its standard error from the least-squares fit, and
-    with four or more points also |err| = a + C x^(-p) (a floor). `converges` is p - 2 sigma > 0."""
-    x, err = np.asarray(x, float), np.abs(np.asarray(err, float))
+    with four or more points also |err| = a + C x^(-p) (a floor). `converges` is p - 2 sigma > 0 and no change of
+    sign: an error that passes through zero between runs has no order (`crosses_zero`)."""
+    signed = np.asarray(err, float)
+    x, err = np.asarray(x, float), np.abs(signed)
     ok = np.isfinite(err) & (err > 0)
-    x, err = x[ok], err[ok]
+    x, err, signed = x[ok], err[ok], signed[ok]
+    crosses = bool(signed.size and signed.min() < 0 < signed.max())
     out = {"points": int(x.size), "order": float("nan"), "order_sigma": float("nan"), "floor": float("nan"),
-           "converges": False}
+           "converges": False, "crosses_zero": crosses}
     if x.size < 2 or np.ptp(x) == 0:
         return out
     A = np.column_stack([np.ones_like(x), -np.log(x)])
@@ -373,7 +376,7 @@ def observed_order(x, err) -> dict:
         resid = np.log(err) - A @ coef
         s2 = float(resid @ resid) / (x.size - 2)
         out["order_sigma"] = float(np.sqrt(s2 * np.linalg.inv(A.T @ A)[1, 1]))
-        out["converges"] = bool(out["order"] - 2.0 * out["order_sigma"] > 0)
+        out["converges"] = bool(out["order"] - 2.0 * out["order_sigma"] > 0) and not crosses
     if x.size >= 4:
         from scipy.optimize import curve_fit
 
@@ -392,6 +395,8 @@ def verdict(name: str, fit: dict) -> str:
     p, s = fit["order"], fit["order_sigma"]
     if fit["points"] < 3:
         return f"{name}: {fit['points']} points, too few for an order with an uncertainty"
+    if fit["crosses_zero"]:
+        return f"{name}: the error changes sign across the runs (it passes through zero), so it has no order"
     if fit["converges"]:
         return f"{name}: converges, observed order {p:.2f} +- {s:.2f} in N^(1/2)"
     return f"{name}: does not converge over these runs (fitted order {p:.2f} +- {s:.2f} in N^(1/2))"

@@ -70,6 +70,8 @@ def test_observed_order_and_floor():
     assert not flat["converges"]
     assert "does not converge" in rb.verdict("ke", flat)
     assert "too few" in rb.verdict("ke", rb.observed_order(x[:2], [0.2, 0.1]))
+    crossing = rb.observed_order(x[:3], [-0.9, -0.2, 0.15])
+    assert crossing["crosses_zero"] and not crossing["converges"] and "sign" in rb.verdict("ke", crossing)
 
 
 def test_predicted_cost_grows_like_n_to_the_three_halves():
