@@ -438,7 +438,7 @@ def fits(rows: list[dict]) -> list[dict]:
             continue
         x = [math.sqrt(m["N"]) if kind != "h" else m["h_dx"] for m in members]
         label = {"N": f"N sweep at h/dx = {fixed:g}", "h": f"h sweep at N = {fixed}", "joint": "joint N, h path"}[kind]
-        for measure in ("ke_error", "velocity_l2", "temperature_l2"):
+        for measure in ("ke_error", "ke_field_error", "velocity_l2", "temperature_l2"):
             fit = observed_order(x, [m[measure] for m in members])
             out.append({"sweep": f"{label}, {walls}, from {start}", "measure": measure, **fit,
                         "statement": verdict(f"{measure} ({label}, {walls})", fit).replace(

@@ -112,3 +112,27 @@ def test_coarse_comparison(tmp_path, grid):
     assert all(set(rb.COLUMNS) <= set(r) for r in data["rows"])
     assert data["work_precision"] and {"solver", "wall_seconds", "ke_error"} <= set(data["work_precision"][0])
     assert (tmp_path / "work_precision.png").is_file() and (tmp_path / "ke_history.png").is_file()
+
+
+def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
+    """Ctrl-C during the second run: the first run's row is already in rows.csv and comparison.json."""
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
+             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
+    real = rb.run_spam
+    calls = []
+
+    def interrupted(*args, **kwargs):
+        calls.append(args)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(rb, "run_spam", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        rb.compare([(450, 3.0), (1250, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 20.0, 100, tmp_path,
+                   progress=False, echo=lambda *_: None)
+    rows = list(csv.DictReader((tmp_path / "rows.csv").read_text().splitlines()))
+    assert [r["solver"] for r in rows] == ["fd", "spam"] and rows[1]["N"] == "450"
+    assert len(json.loads((tmp_path / "comparison.json").read_text())["rows"]) == 2
