@@ -90,6 +90,10 @@ EFFECTS: dict[str, Effect] = {
          "density": Key(float, 0.0, "stress-free density to reset a continuity density to (0: material.rho0)",
                         check=non_negative)},
         adds=("acceleration",)),
+    "torque_correction": Effect(
+        "pairwise corrective torques that cancel the angular-momentum change of the non-central SPAM pair forces, "
+        "each pair in proportion to its own torque (Hoover, Hoover and Merritt 2004) [book 8.9]; 2D, tensor stress",
+        {}, adds=("acceleration",)),
     "xsph": Effect(
         "Monaghan's averaged velocity for the particle motion, r_dot = <v> [book 8.3, 8.4]", {},
         needs=("v_average",), adds=("position_rate",)),

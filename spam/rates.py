@@ -225,6 +225,14 @@ class Rates:
                       m.core_eps, m.core_sigma, ghost_mirror, art_R, m.art_n, m.art_w,
                       acc, e_dot, core_e, mirror_e, virial)
         self.calls["forces"] += 1
+        if "torque_correction" in self.has and s_tensor.size:  # cancel the pair forces' torque [book 8.9]
+            torque, magnitude = np.empty(N), np.empty(N)
+            args = (X, mass, s_tensor, nb, count, m.kernel, m.norm, m.h, self.periodic, self.length)
+            passes.pair_torques(*args, torque, magnitude)
+            total = magnitude.sum()
+            if total > 0.0:
+                passes.torque_correction(*args, torque.sum() / total, acc)
+            self.calls["torque_correction"] += 1
 
         # body terms
         if m.gravity is not None:

@@ -295,6 +295,9 @@ def check(scene):
     for name in ("jaumann", "plasticity"):
         if name in eff and "elasticity" not in eff:
             raise SceneError(f"effect '{name}' acts on the elastic stress deviator: list effect 'elasticity' too")
+    if "torque_correction" in eff and (dim != 2 or not ({"viscosity", "elasticity"} & set(eff.keys()))):
+        raise SceneError("effect 'torque_correction' acts on non-central (tensor-stress) pair forces in 2D: it needs "
+                         "domain.dimension = 2 and effect 'viscosity' or 'elasticity'")
     if "elasticity" in eff and dim != 2:
         raise SceneError(f"effect 'elasticity' is two-dimensional (domain.dimension = {dim})")
     if "tensile_failure" in eff and "pressure" not in eff:

@@ -107,3 +107,39 @@ def test_tensile_failure_unloads_and_resets(tmp_path):
     after = rates.post_step(y.copy(), 0.0)
     assert np.all(after[:, rates.col_s:rates.col_s + 2] == 0.0)
     assert np.all(after[:, rates.col_rho] == 1.0)
+
+
+def test_torque_correction_restores_angular_momentum(tmp_path):
+    """Book 8.9, Fig. 8.8: an elastic disk of 202 particles spun rigidly (omega = 0.05) for 60 time units. The
+    non-central SPAM pair forces lose 24 % of its angular momentum (to 3 % here); with the pairwise corrective
+    torques the loss is below 1e-8. The price (a finding): the corrections' work raises the total energy by about
+    half, where the uncorrected run keeps it to 1 %."""
+    from spam.model import model_from_scene
+    from spam.rates import Rates
+
+    def run(extra):
+        effects = {"pressure": {}, "elasticity": {"shear_modulus": 0.5}, "jaumann": {}, **extra}
+        scene = _scene(tmp_path, domain={"lower": [-15.0, -15.0], "upper": [15.0, 15.0]},
+                       boundaries={"x": "open", "y": "open"},
+                       initial={"lattice": "triangular", "counts": [20, 24], "spacing": 1.0746,
+                                "origin": [-10.7, -10.7]},
+                       time={"dt": 0.05, "t_end": 60.0}, output={"every": 40}, effects=effects)
+
+        def disk(sc):
+            y, _, _ = solver.initial_state(sc)
+            r = y[:, :2] - y[:, :2].mean(axis=0)
+            keep = np.hypot(*r.T) < 8.0
+            model = model_from_scene(sc, int(keep.sum()))
+            y, r = y[keep], r[keep]
+            y[:, 2], y[:, 3] = -0.05 * r[:, 1], 0.05 * r[:, 0]
+            return y, model, Rates(model)
+
+        s = solver.run(scene, progress=False, state_factory=disk).series
+        return np.array(s["angular_momentum"]), np.array(s["total"])
+
+    L, E = run({})
+    assert L[-1] / L[0] - 1.0 == pytest.approx(-0.24, abs=0.03)
+    assert abs(E[-1] / E[0] - 1.0) < 0.01
+    L, E = run({"torque_correction": {}})
+    assert abs(L[-1] / L[0] - 1.0) < 1e-8
+    assert 0.3 < E[-1] / E[0] - 1.0 < 0.7
