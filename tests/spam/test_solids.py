@@ -143,3 +143,19 @@ def test_torque_correction_restores_angular_momentum(tmp_path):
     L, E = run({"torque_correction": {}})
     assert abs(L[-1] / L[0] - 1.0) < 1e-8
     assert 0.3 < E[-1] / E[0] - 1.0 < 0.7
+
+
+@pytest.mark.parametrize("frame", ["lab", "stream"])
+def test_damping_frames(tmp_path, frame):
+    """Drag -v/tau in the lab frame, -(v - <v>)/tau relative to the local stream velocity [book 9.7]: a uniformly
+    translating lattice is slowed by the first and untouched by the second (its <v> is v), while a particle
+    moving against its neighbours is slowed by both."""
+    scene = _scene(tmp_path, effects={"pressure": {}, "damping": {"tau": 10.0, "frame": frame}})
+    y, model, rates = solver.initial_state(scene)
+    y[:, 2] = 0.1
+    y[0, 3] = 0.05
+    acc = rates(y, 0.0)[:, 2:4]
+    far = np.hypot(*(y[:, :2] - y[0, :2]).T) > 4.0
+    expected = -0.1 / 10.0 if frame == "lab" else 0.0
+    assert np.abs(acc[far, 0] - expected).max() < 1e-12
+    assert acc[0, 1] < -1e-3
