@@ -218,7 +218,7 @@ def average_at(points, rates, X, values):
 
     m = rates.m
     b = m.boundaries
-    k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.h, m.dim)
+    k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.dim, m.h)
     lower = np.where(b.periodic, b.lower, b.lower - 3.0 * m.h)
     upper = np.where(b.periodic, b.upper, b.upper + 3.0 * m.h)
     return to_grid(points, X, values, k, lower=lower, upper=upper, periodic=b.periodic)[0]

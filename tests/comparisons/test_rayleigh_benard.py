@@ -41,8 +41,9 @@ def test_grid_reference_is_the_converged_study(grid):
 
 
 def test_start_from_grid_reproduces_the_grid_fields(grid):
-    """Particles started from the grid's steady state carry it: interpolated back onto the grid, the velocity is
-    within 3 % (L2) at N = 1250 and the error falls by more than 2x at N = 5000 (kernel smoothing ~ (h/H)^2); the
+    """Particles started from the grid's steady state carry it: interpolated back onto the grid (the f0 average
+    with the run's h = 3), the velocity is within 6 % (L2; measured 5.2 %) at N = 1250 and the error falls by
+    more than 2.8x at N = 5000 (measured 1.6 %: the kernel's smoothing, ~ (h/H)^2); the
     stretched lattice has the grid's density to 3 % away from the walls."""
     errors = []
     for N in (1250, 5000):
@@ -56,8 +57,8 @@ def test_start_from_grid_reproduces_the_grid_fields(grid):
         zone = np.minimum((x[interior] / grid.model.grid.dx).astype(int), [grid.nx - 1, grid.ny - 1])
         rho_grid = grid.model.split(grid.state)[0][zone[:, 1], zone[:, 0]]
         assert np.abs(rho[interior] / rho_grid - 1.0).max() < 0.03
-    assert errors[0]["velocity_l2"] < 0.03 and errors[0]["temperature_l2"] < 0.005
-    assert errors[1]["velocity_l2"] < 0.5 * errors[0]["velocity_l2"]
+    assert errors[0]["velocity_l2"] < 0.06 and errors[0]["temperature_l2"] < 0.006
+    assert errors[1]["velocity_l2"] < 0.35 * errors[0]["velocity_l2"]
 
 
 def test_observed_order_and_floor():
@@ -136,3 +137,22 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
     rows = list(csv.DictReader((tmp_path / "rows.csv").read_text().splitlines()))
     assert [r["solver"] for r in rows] == ["fd", "spam"] and rows[1]["N"] == "450"
     assert len(json.loads((tmp_path / "comparison.json").read_text())["rows"]) == 2
+
+
+def test_average_uses_the_runs_weight_function():
+    """The f0 average onto the grid uses the run's own kernel and h: a value carried by one particle reaches a
+    point 2.5 away at h = 3 (w > 0 inside h) and not at h = 2, and a linear field is reproduced in the interior
+    (to 5e-4 between lattice sites)."""
+    from spam.solver import initial_state
+
+    reach = []
+    for h in (3.0, 2.0):
+        y, model, rates = initial_state(rb.spam_scene(1250, h))
+        X, V, T = rb.particles_and_images(rates, y, 0.0)
+        i = int(np.argmin(np.hypot(X[:, 0] - 25.5, X[:, 1] - 12.5)))
+        f = np.zeros(X.shape[0])
+        f[i] = 1.0
+        reach.append(rb.average_at(X[i:i + 1] + [2.5, 0.0], rates, X, f)[0])
+        linear = rb.average_at(np.array([[20.3, 11.1], [30.7, 14.2]]), rates, X, X[:, 0] + 2 * X[:, 1])
+        assert linear == pytest.approx([20.3 + 22.2, 30.7 + 28.4], rel=5e-4)
+    assert reach[0] > 1e-3 and reach[1] == 0.0
