@@ -86,6 +86,9 @@ def cmd_compare(args) -> int:
     from comparisons import rayleigh_benard as rb
 
     _threads(args.threads)
+    if args.rescore:
+        rb.rescore(Path(args.out or Path("runs") / f"compare-{args.problem}"), progress=not args.quiet)
+        return 0
     if args.quick:
         runs = [(N, h) for N in (args.N or [450, 1250]) for h in (args.h or [3.0])]
         t_book, grid_nx = args.t_end or 100.0, args.grid or 100
@@ -160,6 +163,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
     c.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    c.add_argument("--rescore", action="store_true",
+                   help="re-evaluate the field errors of the finished runs in --out with the current code (no new runs)")
     c.add_argument("--quiet", action="store_true", help="no progress bars")
     c.set_defaults(func=cmd_compare)
 

@@ -555,3 +555,30 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
         echo("\nwork-precision (cheapest first):\n" + markdown_table(report["work_precision"]))
         echo(f"\nwrote {out / 'rows.csv'}, {out / 'comparison.json'} and the plots in {out}")
     return report
+
+
+def rescore(out: Path, progress: bool = True, echo=print) -> dict:
+    """Re-evaluate the field measures (L2 errors, smoothed-field KE) of the finished runs in `out` with the current
+    code, from each run's final snapshot, and rewrite the rows; the runs themselves are not repeated."""
+    from comparisons.report import write_csv, write_json
+    from spam.solver import initial_state
+
+    out = Path(out)
+    report = json.loads((out / "comparison.json").read_text())
+    grid = grid_reference(report["grid"]["sides"], report["grid"]["nx"], cache=out / "cache", progress=progress)
+    for label, folder in report["run_dirs"].items():
+        run = json.loads((out / folder / "result.json").read_text())
+        state = np.load(out / folder / run["snapshots"][-1]["npz"])
+        name = run["provenance"]["scene"]["scene"]["scene"]["name"]
+        row = next(r for r in report["rows"] if r["scene"] == name)
+        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"])
+        _, _, rates = initial_state(scene)
+        H = scene.domain.upper[1] - scene.domain.lower[1]
+        row.update(compare_fields(spam_on_grid(rates, state["y"], float(state["time"]), grid, H0 / H), grid))
+        row["rescored_with"] = code_version()
+        echo(f"{label}: velocity_l2 {row['velocity_l2']:.4g}, temperature_l2 {row['temperature_l2']:.4g}, "
+             f"ke_field_error {row['ke_field_error']:+.4g}")
+    report["fits"] = fits(report["rows"])
+    write_csv(out / "rows.csv", report["rows"])
+    write_json(out / "comparison.json", report)
+    return report

@@ -113,6 +113,9 @@ def test_coarse_comparison(tmp_path, grid):
     assert all(set(rb.COLUMNS) <= set(r) for r in data["rows"])
     assert data["work_precision"] and {"solver", "wall_seconds", "ke_error"} <= set(data["work_precision"][0])
     assert (tmp_path / "work_precision.png").is_file() and (tmp_path / "ke_history.png").is_file()
+    rescored = rb.rescore(tmp_path, progress=False, echo=lambda *_: None)  # same code: the same field errors
+    for before, after in zip(report["rows"], rescored["rows"]):
+        assert after["velocity_l2"] == pytest.approx(before["velocity_l2"], rel=1e-12)
 
 
 def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
