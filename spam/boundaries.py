@@ -50,6 +50,7 @@ class Wall:
     wall_velocity: tuple = ()
     temperature: str = "insulated"
     T: float = 0.0
+    T_floor: float = float("-inf")  # images never carry a lower temperature (none by default)
 
     def maps(self, dim: int):
         """(sign, v_scale, v_shift, T_scale, T_shift) of this wall's images."""
@@ -288,6 +289,7 @@ class Ghosts:
         mid = 0.5 * (boundaries.lower + boundaries.upper)
         self.lower_side = np.array([w.position < mid[w.axis] for w in walls], dtype=np.bool_)
         self.specular = np.array([w.velocity == "free_slip" for w in walls], dtype=np.bool_)
+        self.floored = [w for w in walls if np.isfinite(w.T_floor)]
         self.count = 0
 
     def build(self, x: np.ndarray, t: float) -> np.ndarray:
@@ -312,6 +314,13 @@ class Ghosts:
                 raise RuntimeError("more mirror images than 4 N: a wall lies inside the particle cloud")
         self.count = self.twin.size
         self.is_mirror = np.full(self.count, not self.b.sheared)
+        self.T_floor = None
+        if self.floored:
+            self.T_floor = np.full(self.count, -np.inf)
+            mid = 0.5 * (self.b.lower + self.b.upper)
+            for w in self.floored:
+                beyond = gx[:, w.axis] < w.position if w.position < mid[w.axis] else gx[:, w.axis] > w.position
+                self.T_floor[beyond] = np.maximum(self.T_floor[beyond], w.T_floor)
         return gx
 
     def bounce(self, x: np.ndarray, v: np.ndarray):
@@ -328,7 +337,10 @@ class Ghosts:
         return np.concatenate([v, self.v_scale * v[self.twin] + self.v_shift])
 
     def temperature(self, T: np.ndarray) -> np.ndarray:
-        return np.concatenate([T, self.T_scale * T[self.twin] + self.T_shift])
+        images = self.T_scale * T[self.twin] + self.T_shift
+        if self.T_floor is not None:
+            images = np.maximum(images, self.T_floor)
+        return np.concatenate([T, images])
 
     def velocity_gradient(self, grad_v: np.ndarray) -> np.ndarray:
         """(grad v)[a, b] = d v_b / d x_a of an image: sign_a * v_scale_b * twin's."""

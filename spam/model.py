@@ -91,7 +91,8 @@ def boundaries_from_scene(scene) -> Boundaries:
             if spec.open:
                 continue
             walls.append(Wall(axis=a, position=float(pos), velocity=spec.velocity,
-                              wall_velocity=tuple(spec.wall_velocity), temperature=spec.temperature, T=spec.T))
+                              wall_velocity=tuple(spec.wall_velocity), temperature=spec.temperature, T=spec.T,
+                              T_floor=spec.T_floor))
     return Boundaries(kinds=kinds, lower=lower, upper=upper, walls=tuple(walls), shear_rate=b.shear_rate)
 
 

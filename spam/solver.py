@@ -24,6 +24,8 @@ _WALL = {
     "wall_velocity": Key(list, [], "velocity U of the wall (no_slip/dynamic/static rules)", item=float),
     "temperature": Key(str, "insulated", "image temperature rule", choices=TEMPERATURE_RULES),
     "T": Key(float, 0.0, "wall temperature (static/dynamic rules)"),
+    "T_floor": Key(float, float("-inf"), "lowest temperature an image may carry: a dynamic mirror gives hot fluid "
+                                         "at a cold wall images below zero, whose tension runs away; 0 prevents it"),
 }
 
 SCHEMA = {

@@ -26,7 +26,8 @@ def run_steps(
     """Advance `n_steps`, recording `observe()` every `observe_every` steps and calling
     `save(step, tag, state())` every `snapshot_every` steps (0: first and last only).
 
-    `health()` returns None or a description of what went wrong (checked at every observation); then the
+    `health()` returns None or a description of what went wrong (checked at every observation, after
+    `observe()`, so it judges the state just reached); then the
     last healthy `state()` is saved with tag 'last_good', the result is written with status 'blown-up' and
     SimulationError says where and when.
     Ctrl-C writes everything finished so far (status 'interrupted') before re-raising. `stop()`, asked after
@@ -51,6 +52,12 @@ def run_steps(
             bar.update(1)
             is_obs = step % observe_every == 0 or step == n_steps
             if is_obs or problem:
+                row = None
+                if not problem:  # observe first, so that health() judges this state, not the last one observed
+                    try:
+                        row = observe()
+                    except SimulationError as exc:
+                        problem = str(exc)
                 problem = problem or health()
                 if problem:
                     result.status = "blown-up"
@@ -61,7 +68,7 @@ def run_steps(
                         f"{result.solver}: {problem} at step {step}, t = {clock():.6g}; "
                         f"last good state kept on disk (tag 'last_good')"
                     )
-                result.record({"step": step, **observe()})
+                result.record({"step": step, **row})
                 good = (step, state())
                 early = stop() if stop is not None else None
                 if early:
