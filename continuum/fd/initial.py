@@ -5,27 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from continuum.fd.grid import Grid
-
-ROLLS = ("two_roll", "four_roll", "rest")
+from spam.initial_fields import ROLLS, roll_velocity as shared_rolls  # noqa: F401  (ROLLS: the scene choices)
 
 
 def roll_velocity(grid: Grid, pattern: str, amplitude: float) -> tuple[np.ndarray, np.ndarray]:
-    """v_x = A sin(n k x) sin(k' y), v_y = A cos(m k x) cos(k' y/2), origin at the box centre, k = 2 pi/W, k' = 2 pi/H.
-
-    Two rolls: n = 1 and m = 3/2 with rigid sides (the book's form), m = 1 with periodic sides; four rolls: n = m = 2
-    (periodic). Every component vanishes on the top and bottom walls, and on rigid side walls.
-    """
+    """The roll pattern of book 2.12 (`spam.initial_fields.roll_velocity`, shared with the particles) at the nodes,
+    with the wall nodes (and rigid side-wall nodes) exactly at rest."""
     x, y = grid.node_coordinates()
-    xc = x - 0.5 * (grid.lower[0] + grid.upper[0])
-    yc = y - 0.5 * (grid.lower[1] + grid.upper[1])
-    k = 2.0 * np.pi / grid.width
-    ky = 2.0 * np.pi / grid.height
-    if pattern == "rest" or amplitude == 0.0:
-        return np.zeros_like(x), np.zeros_like(x)
-    n, m = {"two_roll": (1.0, 1.0 if grid.periodic else 1.5), "four_roll": (2.0, 2.0 if grid.periodic else 2.5)}[
-        pattern]
-    vx = amplitude * np.sin(n * k * xc) * np.sin(ky * yc)
-    vy = amplitude * np.cos(m * k * xc) * np.cos(0.5 * ky * yc)
+    vx, vy = shared_rolls(x, y, grid.lower, grid.upper, pattern, amplitude, grid.periodic)
     vx[[0, -1], :] = 0.0
     vy[[0, -1], :] = 0.0
     if not grid.periodic:
