@@ -298,6 +298,30 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     return {"row": row, "t_book": t_b, "ke_book": ke, "fields": fields, "result": result}
 
 
+def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference, start: str, dt: float,
+             message: str) -> dict:
+    """The row (and KE history to the failure) of a run that stopped on a numerical blow-up: its measures are NaN,
+    `status` says where and when, and its last good state is in run_dir/fields."""
+    from comparisons.report import git_revision
+
+    run = json.loads((Path(run_dir) / "result.json").read_text())
+    scale = H0 / box_height(N)
+    s = run["series"]
+    t_b = np.asarray(s["time"]) * scale
+    ke = np.asarray(s["kinetic"]) / s["mass"][-1] * M0
+    row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
+           "solver": "spam", "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N), "h_dx": h_dx,
+           "dt": dt, "t_book": float(t_b[-1]), "ke_book": float(ke[-1]), "wall_seconds": run["wall_seconds"],
+           "status": f"blown-up: {message}", "git": git_revision()}
+    return {"row": row, "t_book": t_b, "ke_book": ke}
+
+
+def rb_n(N: int) -> int:
+    """The particle number of the 2n x n lattice chosen for N."""
+    n = box_height(N)
+    return 2 * n * n
+
+
 def grid_row(grid: GridReference) -> dict:
     """The grid reference as a table row: its own KE error against the Richardson limit of its study."""
     from comparisons.report import git_revision
@@ -497,7 +521,7 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
     from comparisons.report import markdown_table, write_csv, write_json
-    from spam.result import provenance
+    from spam.result import SimulationError, provenance
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -537,7 +561,11 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
 
     try:
         for (N, h, w), predicted in zip(plan, cost):
-            r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / f"N{N}-h{h:g}-{w}", progress=progress)
+            try:
+                r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / f"N{N}-h{h:g}-{w}", progress=progress)
+            except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
+                echo(f"N = {N}, h/dx = {h:g}, {w}: {exc}")
+                r = blown_up(out / f"N{N}-h{h:g}-{w}", N, h, w, grid, start, dt, str(exc))
             r["row"]["predicted_seconds"] = predicted
             rows.append(r["row"])
             label = f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}"
@@ -571,6 +599,8 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         state = np.load(out / folder / run["snapshots"][-1]["npz"])
         name = run["provenance"]["scene"]["scene"]["scene"]["name"]
         row = next(r for r in report["rows"] if r["scene"] == name)
+        if str(row.get("status", "")).startswith("blown-up"):
+            continue
         scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"])
         _, _, rates = initial_state(scene)
         H = scene.domain.upper[1] - scene.domain.lower[1]

@@ -24,21 +24,16 @@ MIRRORS = ("static", "dynamic")
 
 def book_runs(out: Path, quick: bool) -> tuple[dict, Path]:
     """The comparison behind Figs. 5.10 and 5.12: N = 5000, h/dx = 3, both mirrors from the initial rolls to
-    t = 5000 (the book's run length); quick: N = 450 to t = 300. Reused when OUT/runs already holds it."""
+    t = 5000 (the book's run length); quick: N = 450 to t = 300. Kept beside OUT and reused when it is there."""
     N, t_book = (450, 300.0) if quick else (5000, 5000.0)
     target = Path(out).parent / f"rayleigh-benard-5.10-N{N}-t{t_book:g}"
     done = target / "comparison.json"
     if done.is_file():
         report = json.loads(done.read_text())
-        have = {r["walls"] for r in report["rows"] if r["solver"] == "spam" and r["N"] == rb_n(N)}
+        have = {r["walls"] for r in report["rows"] if r["solver"] == "spam" and r["N"] == rb.rb_n(N)}
         if report["t_book"] == t_book and report["start"] == "rest" and have >= set(MIRRORS):
             return report, target
     return rb.compare([(N, 3.0)], MIRRORS, "rigid", "rest", 0.2, t_book, 100, target), target
-
-
-def rb_n(N: int) -> int:
-    n = rb.box_height(N)
-    return 2 * n * n
 
 
 def _spam_rows(report):
@@ -67,7 +62,9 @@ def figure_5_12(out: Path, quick: bool) -> list[dict]:
     apart = abs(spam["static"]["ke_book"] - spam["dynamic"]["ke_book"]) / ke_grid
     off = min(abs(spam[w]["ke_error"]) for w in MIRRORS)
     N = spam["static"]["N"]
-    return [
+    stopped = [book_entry(f"{w} mirror: run stopped at t", report["t_book"], spam[w]["t_book"], spam[w]["status"])
+               for w in MIRRORS if spam[w].get("status", "").startswith("blown-up")]
+    return stopped + [
         book_entry(f"static mirror: KE error against the grid, N = {N}", 0.03, abs(spam["static"]["ke_error"]),
                    "book 5.10: a few thousand particles agree with the grid within a few percent (static mirror)"),
         book_entry(f"dynamic mirror: KE error against the grid, N = {N}", 0.03, abs(spam["dynamic"]["ke_error"]),
