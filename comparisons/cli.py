@@ -97,7 +97,7 @@ def cmd_compare(args) -> int:
         t_book, grid_nx = args.t_end or (1000.0 if args.start_from == "grid" else 10000.0), args.grid or 100
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
-               progress=not args.quiet)
+               progress=not args.quiet, T_floor=args.T_floor)
     return 0
 
 
@@ -158,6 +158,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--t-end", type=float, default=0.0,
                    help="run length in book time units (H = 50); default 1000 from the grid, 10000 from rest")
     c.add_argument("--dt", type=float, default=0.2, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
+    c.add_argument("--T-floor", type=float, default=None, dest="T_floor",
+                   help="lowest image temperature at the floor and ceiling mirrors (default: none, the book's rule)")
     c.add_argument("--grid", type=int, default=0, help="grid zones across the reference (default 100: 100 x 50)")
     c.add_argument("--quick", action="store_true", help="N = 450 and 1250 for 100 book time units (about a minute)")
     c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")

@@ -48,8 +48,9 @@ def box_height(N: int) -> int:
 
 
 def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid", dt: float = 0.2,
-               t_book: float = 1000.0, every_book: float = 1.0):
-    """The book 5.10 scene scaled to N particles (book scaling, see the module docstring)."""
+               t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None):
+    """The book 5.10 scene scaled to N particles (book scaling, see the module docstring); `T_floor` bounds the
+    image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images)."""
     from spam.scene import load_scene
 
     if walls not in WALLS:
@@ -67,6 +68,8 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
                  "output.snapshots=0", f"scene.name=rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}"]
     if sides == "periodic":
         overrides.append("boundaries.x=periodic")
+    if T_floor is not None:
+        overrides += [f"boundaries.y_lower.T_floor={T_floor}", f"boundaries.y_upper.T_floor={T_floor}"]
     return load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{walls}.toml", overrides)
 
 
@@ -247,13 +250,13 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
 
 
 def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="grid", dt=0.2, t_book=1000.0,
-             out_dir=None, progress=True) -> dict:
+             out_dir=None, progress=True, T_floor=None) -> dict:
     """One SPAM run against the grid: the row of the comparison table, plus its KE history (book units)."""
     from comparisons.report import git_revision
     from spam import solver
     from spam.diagnostics import energy_budget
 
-    scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book)
+    scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book, T_floor=T_floor)
     factory = from_grid(grid) if start == "grid" else solver.initial_state
     result = solver.run(scene, out_dir=out_dir, progress=progress, state_factory=factory)
     H = scene.domain.upper[1] - scene.domain.lower[1]
@@ -517,7 +520,7 @@ def plots(out: Path, histories: dict, grid: GridReference, rows: list[dict], wp:
 
 
 def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_book=1000.0, grid_nx=100,
-            out=Path("runs/compare-rayleigh-benard"), json_path=None, progress=True, echo=print) -> dict:
+            out=Path("runs/compare-rayleigh-benard"), json_path=None, progress=True, echo=print, T_floor=None) -> dict:
     """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
     from comparisons.report import markdown_table, write_csv, write_json
@@ -540,7 +543,7 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     meta = {"provenance": provenance(), "grid": {"nx": grid.nx, "ny": grid.ny, "sides": sides,
             "ke_book": grid.ke_per_mass * M0, "converged": conv, "history": {
                 "t_book": grid.time.tolist(), "ke_book": (grid.kinetic / grid.final["mass"] * M0).tolist()}},
-            "dt": dt, "t_book": t_book, "start": start}
+            "dt": dt, "t_book": t_book, "start": start, "T_floor": T_floor}
     report = {}
 
     def write():
@@ -562,7 +565,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     try:
         for (N, h, w), predicted in zip(plan, cost):
             try:
-                r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / f"N{N}-h{h:g}-{w}", progress=progress)
+                r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / f"N{N}-h{h:g}-{w}", progress=progress,
+                             T_floor=T_floor)
             except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
                 echo(f"N = {N}, h/dx = {h:g}, {w}: {exc}")
                 r = blown_up(out / f"N{N}-h{h:g}-{w}", N, h, w, grid, start, dt, str(exc))
@@ -601,7 +605,8 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         row = next(r for r in report["rows"] if r["scene"] == name)
         if str(row.get("status", "")).startswith("blown-up"):
             continue
-        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"])
+        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
+                           T_floor=report.get("T_floor"))
         _, _, rates = initial_state(scene)
         H = scene.domain.upper[1] - scene.domain.lower[1]
         row.update(compare_fields(spam_on_grid(rates, state["y"], float(state["time"]), grid, H0 / H), grid))

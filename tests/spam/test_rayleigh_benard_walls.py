@@ -77,3 +77,24 @@ def test_energy_budget_closes(walls):
         assert abs(budget["heat_x_lower"]) < 1e-12 and abs(budget["heat_x_upper"]) < 1e-12
     assert residual[0] < 3e-3 * abs(budget["heat_y_lower"])
     assert 3.5 < residual[0] / residual[1] < 4.5
+
+
+@pytest.mark.parametrize("floor", [None, 0.0])
+def test_image_temperature_floor(floor):
+    """A dynamic mirror images fluid hotter than twice the wall temperature below zero (2 T_wall - T); the wall
+    key T_floor keeps every image at or above the floor, and leaves the other images as they were."""
+    from comparisons.rayleigh_benard import particles_and_images, spam_scene
+
+    scene = spam_scene(450, 3.0, "dynamic", T_floor=floor)
+    y, model, rates = solver.initial_state(scene)
+    H = scene.domain.upper[1]
+    hot = y[:, 1] > H - 1.0
+    y[hot, 4] = 1.5  # three times the ceiling's 0.5
+    X, V, T = particles_and_images(rates, y, 0.0)
+    above = X[model.n:, 1] > H
+    images = T[model.n:][above]
+    if floor is None:
+        assert images.min() == pytest.approx(-0.5)
+    else:
+        assert images.min() == 0.0 and np.all(T[model.n:][~above] == particles_and_images(
+            solver.initial_state(spam_scene(450, 3.0, "dynamic"))[2], y, 0.0)[2][model.n:][~above])
