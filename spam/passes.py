@@ -287,12 +287,25 @@ def boundary_exchange(x, v, mass, s_iso, s_tensor, q, nb, count, kind, norm, h, 
                 heat[i, c] -= mass[i] * mass[j] * qq
 
 
+@numba.njit(cache=True, inline="always")
+def _pair_torque(x, i, j, mass, s_tensor, kind, norm, h, periodic, length):
+    """(tau_ij, x_ij, y_ij, r_ij^2): the torque (r_ij x F_ij)_z of the 2D SPAM pair force
+    F_ij = m_i m_j [(sigma/rho^2)_i + (sigma/rho^2)_j] . grad_i w_ij [book 8.9]."""
+    d0 = separation(x, i, j, 0, periodic, length)
+    d1 = separation(x, i, j, 1, periodic, length)
+    r2 = d0 * d0 + d1 * d1
+    w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+    g0, g1 = dw_r * d0, dw_r * d1
+    f0 = (s_tensor[i, 0, 0] + s_tensor[j, 0, 0]) * g0 + (s_tensor[i, 0, 1] + s_tensor[j, 0, 1]) * g1
+    f1 = (s_tensor[i, 1, 0] + s_tensor[j, 1, 0]) * g0 + (s_tensor[i, 1, 1] + s_tensor[j, 1, 1]) * g1
+    return mass[i] * mass[j] * (d0 * f1 - d1 * f0), d0, d1, r2
+
+
 @numba.njit(cache=True, parallel=True)
 def pair_torques(x, mass, s_tensor, nb, count, kind, norm, h, periodic, length, torque, magnitude):
-    """2D, particle pairs only: torque[i] = 1/2 sum_j tau_ij and magnitude[i] = 1/2 sum_j |tau_ij|, where
-    tau_ij = (r_ij x F_ij)_z is the torque of the non-central SPAM pair force
-    F_ij = m_i m_j [(sigma/rho^2)_i + (sigma/rho^2)_j] . grad_i w_ij [book 8.9]. The sum of `torque` is the
-    rate of change of angular momentum the pair forces cause."""
+    """2D, particle pairs only: torque[i] = 1/2 sum_j tau_ij and magnitude[i] = 1/2 sum_j |tau_ij| (`_pair_torque`:
+    the torque of the non-central SPAM pair force). The sum of `torque` is the rate of change of angular
+    momentum the pair forces cause [book 8.9]."""
     n = torque.size
     for i in numba.prange(n):
         t_sum = 0.0
@@ -301,13 +314,7 @@ def pair_torques(x, mass, s_tensor, nb, count, kind, norm, h, periodic, length, 
             j = nb[i, k]
             if j >= n:
                 continue
-            d0 = separation(x, i, j, 0, periodic, length)
-            d1 = separation(x, i, j, 1, periodic, length)
-            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(d0 * d0 + d1 * d1))
-            g0, g1 = dw_r * d0, dw_r * d1
-            f0 = (s_tensor[i, 0, 0] + s_tensor[j, 0, 0]) * g0 + (s_tensor[i, 0, 1] + s_tensor[j, 0, 1]) * g1
-            f1 = (s_tensor[i, 1, 0] + s_tensor[j, 1, 0]) * g0 + (s_tensor[i, 1, 1] + s_tensor[j, 1, 1]) * g1
-            tau = mass[i] * mass[j] * (d0 * f1 - d1 * f0)
+            tau = _pair_torque(x, i, j, mass, s_tensor, kind, norm, h, periodic, length)[0]
             t_sum += 0.5 * tau
             t_abs += 0.5 * abs(tau)
         torque[i] = t_sum
@@ -328,14 +335,7 @@ def torque_correction(x, mass, s_tensor, nb, count, kind, norm, h, periodic, len
             j = nb[i, k]
             if j >= n:
                 continue
-            d0 = separation(x, i, j, 0, periodic, length)
-            d1 = separation(x, i, j, 1, periodic, length)
-            r2 = d0 * d0 + d1 * d1
-            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-            g0, g1 = dw_r * d0, dw_r * d1
-            f0 = (s_tensor[i, 0, 0] + s_tensor[j, 0, 0]) * g0 + (s_tensor[i, 0, 1] + s_tensor[j, 0, 1]) * g1
-            f1 = (s_tensor[i, 1, 0] + s_tensor[j, 1, 0]) * g0 + (s_tensor[i, 1, 1] + s_tensor[j, 1, 1]) * g1
-            tau = mass[i] * mass[j] * (d0 * f1 - d1 * f0)
+            tau, d0, d1, r2 = _pair_torque(x, i, j, mass, s_tensor, kind, norm, h, periodic, length)
             c = -scale * abs(tau) / r2
             c0 += -c * d1
             c1 += c * d0
