@@ -11,7 +11,7 @@ from spam.effects import effect_schemas
 from spam.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
-from spam.lattices import TRIANGULAR_SPACING, random_points, square, triangular
+from spam.lattices import TRIANGULAR_SPACING, square, triangular
 from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
 from spam.rates import Rates
