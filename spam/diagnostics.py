@@ -31,13 +31,27 @@ def diagnostics(model, fields: dict) -> dict:
     gravitational = -float((m[:, None] * x * model.gravity).sum()) if model.gravity is not None else 0.0
     core = float(fields["core_energy"].sum()) if fields["core_energy"].size else 0.0
     mirror = float(fields["mirror_energy"].sum()) if fields["mirror_energy"].size else 0.0
+    gradient = float(fields["gradient_energy"].sum()) if fields.get("gradient_energy", np.zeros(0)).size else 0.0
+    if gradient:  # the surface and curvature potentials of book 8.2 and 5.7
+        out["gradient"] = gradient
     elastic = 0.0
     if "deviator" in fields:  # stored shear energy, sum of m/rho (s_xx^2 + s_xy^2) / (2 eta) [book 9.7]
         s = fields["deviator"][:n]
         elastic = float((m / fields["rho"][:n] * (s[:, 0] ** 2 + s[:, 1] ** 2)).sum()) / (2.0 * model.elastic_eta)
         out["elastic"] = elastic
+    ball = 0.0
+    if "ball" in fields:  # the rigid ball of book 9.11: its motion, momentum and contact energy count in the totals
+        bl = fields["ball"]
+        for a in range(D):
+            out[f"ball_{'xyz'[a]}"], out[f"ball_v{'xyz'[a]}"] = float(bl["x"][a]), float(bl["v"][a])
+            out[f"momentum_{'xyz'[a]}"] += bl["mass"] * float(bl["v"][a])
+        out["ball_kinetic"] = 0.5 * bl["mass"] * float(bl["v"] @ bl["v"])
+        out["contact"] = bl["contact_energy"]
+        if "deflection" in bl:
+            out["deflection"] = bl["deflection"]
+        ball = out["ball_kinetic"] + out["contact"]
     out.update(kinetic=kinetic, internal=internal, gravitational=gravitational, core=core, mirror=mirror,
-               total=kinetic + internal + gravitational + core + mirror + elastic)
+               total=kinetic + internal + gravitational + core + mirror + elastic + ball + gradient)
     if "boundary_heat" in fields:
         for c, (heat, work) in enumerate(zip(fields["boundary_heat"], fields["boundary_work"])):
             if b.kinds[c // 2] in ("mirror", "fixed"):
@@ -65,6 +79,10 @@ def health(fields: dict) -> str | None:
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             return f"non-finite {name} at particle {i} (position {fields['x'][i].tolist()})"
+    if "ball" in fields and fields["ball"]["inside"] >= 0:
+        i = fields["ball"]["inside"]
+        return (f"particle {i} at {fields['x'][i].tolist()} passed the contact barrier into the ball "
+                f"(centre {fields['ball']['x'].tolist()}): raise projectile.epsilon or lower the time step")
     rho = fields.get("rho", np.ones(1))
     bad = ~(np.isfinite(rho) & (rho > 0))
     if bad.any():

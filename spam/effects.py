@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from spam.loads import WINDOWS_SCHEMA
 from spam.scene.schema import Key, non_negative, positive
 
 
@@ -40,6 +41,19 @@ EFFECTS: dict[str, Effect] = {
     "gravity": Effect(
         "uniform gravitational acceleration, potential energy -m g.r [book 2.2, 3.14]",
         {"g": Key(list, doc="acceleration vector, e.g. [0.0, -0.05]", item=float)},
+        adds=("acceleration",)),
+    "body_force_windows": Effect(
+        "interior body-force windows pulling the two halves apart, a_x = sign(x) dF(t) tri(x), dF growing "
+        "linearly in time, at the particles' reference positions [book 9.4, Fig. 9.2]; shared with the finite "
+        "elements", WINDOWS_SCHEMA, adds=("acceleration",)),
+    "surface_tension": Effect(
+        "density-gradient surface potential Phi = c sum_i |grad rho_i|^2 / 2 [book 8.2]; 2D, no images",
+        {"coefficient": Key(float, doc="c (book 8.2: 1; 9.6 and 9.12: 1/20)", check=positive)},
+        adds=("acceleration",)),
+    "curvature": Effect(
+        "invariant-curvature strength potential Phi = c sum_i [(rho_xx - rho_yy)^2 / 2 + 2 rho_xy^2], a shear "
+        "modulus for a lattice solid (w4 at h = 2.30: G = 0.5 c) [book 5.7, 9.6]; 2D, no images",
+        {"coefficient": Key(float, 1.0, "c (book: 1)", check=positive)},
         adds=("acceleration",)),
     "damping": Effect(
         "relaxation drag -v/tau [book 2.3, 3.14]",
@@ -87,6 +101,9 @@ EFFECTS: dict[str, Effect] = {
         "tensile failure: where the mean stress -P exceeds the limit, the particle carries no stress and its "
         "deviator (and continuity density) is reset [book 9.13]",
         {"stress": Key(float, doc="tensile strength sigma_tensile", check=positive),
+         "plastic_strain": Key(float, 0.0, "also fail where the equivalent plastic strain exceeds this (0: never; "
+                                           "the finite elements' second rule, book 9.10; needs plasticity)",
+                               check=non_negative),
          "density": Key(float, 0.0, "stress-free density to reset a continuity density to (0: material.rho0)",
                         check=non_negative)},
         adds=("acceleration",)),

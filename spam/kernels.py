@@ -9,7 +9,8 @@ Each kernel is C_D f(q), q = r/h, normalised to unit integral in D = 1, 2, 3 dim
   at the origin, smoother pair forces, no pairing instability for large neighbour counts; Dehnen & Aly 2012)
 
 The numba function `kernel(kind, norm, h, r)` takes the kernel id and `norm` = C_D (which carries the h^-D) and
-returns w, w'/r (finite at r = 0, so grad_i w_ij = (w'/r) r_ij) and w''.
+returns w, w'/r (finite at r = 0, so grad_i w_ij = (w'/r) r_ij) and w''; `kernel_third(kind, norm, h, r)`
+returns w', w'' and w''' (the density-derivative forces need the third derivative).
 """
 
 from __future__ import annotations
@@ -101,6 +102,40 @@ def kernel(kind, norm, h, r):
         dw_r = -56.0 / 3.0 * u4 * u * (1.0 + 5.0 * q) / h2
         d2w = -56.0 / 3.0 * u4 * (1.0 + 4.0 * q - 35.0 * q * q) / h2
     return norm * w, norm * dw_r, norm * d2w
+
+
+@numba.njit(cache=True, inline="always")
+def kernel_third(kind, norm, h, r):
+    """(w', w'', w''') at distance r: the true radial derivatives, for the density-derivative forces."""
+    q = r / h
+    if q >= 1.0:
+        return 0.0, 0.0, 0.0
+    u = 1.0 - q
+    h2 = h * h
+    h3 = h2 * h
+    if kind == LUCY:
+        dw = -12.0 * q * u * u / h
+        d2w = -12.0 * u * (1.0 - 3.0 * q) / h2
+        d3w = 24.0 * (2.0 - 3.0 * q) / h3
+    elif kind == MONAGHAN:
+        if q < 0.5:
+            dw = (-6.0 + 9.0 * q) * q / h
+            d2w = (-6.0 + 18.0 * q) / h2
+            d3w = 18.0 / h3
+        else:
+            dw = -3.0 * u * u / h
+            d2w = 6.0 * u / h2
+            d3w = -6.0 / h3
+    elif kind == WENDLAND_C2:
+        dw = -20.0 * q * u * u * u / h
+        d2w = 20.0 * u * u * (4.0 * q - 1.0) / h2
+        d3w = 120.0 * u * (1.0 - 2.0 * q) / h3
+    else:  # WENDLAND_C4
+        u3 = u * u * u
+        dw = -56.0 / 3.0 * q * u3 * u * u * (1.0 + 5.0 * q) / h
+        d2w = -56.0 / 3.0 * u3 * u * (1.0 + 4.0 * q - 35.0 * q * q) / h2
+        d3w = 560.0 * q * u3 * (3.0 - 7.0 * q) / h3
+    return norm * dw, norm * d2w, norm * d3w
 
 
 @numba.njit(cache=True)

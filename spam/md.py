@@ -17,7 +17,8 @@ import numpy as np
 
 from spam import solver as spam_solver
 from spam.kernels import KERNELS, kernel, normalisation
-from spam.model import boundaries_from_scene
+from spam.model import boundaries_from_scene, windows_of
+from spam.projectile import attach
 from spam.neighbours import CellList, pair_vector, wrap
 from spam.threads import threads_for
 from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
@@ -38,7 +39,8 @@ SCHEMA = {
         "m": Key(float, 4.0, "attractive power m of phi_{m,n} (kind = 'mn'; book 9.3: 4)", check=positive),
         "n": Key(float, 8.0, "repulsive power n > m of phi_{m,n} (book 9.3: 8)", check=positive),
     },
-    "effects": Table({k: EFFECTS[k].schema for k in ("gravity", "damping")}, "external forces"),
+    "effects": Table({k: EFFECTS[k].schema for k in ("gravity", "damping", "body_force_windows")},
+                     "external forces"),
 }
 
 
@@ -103,6 +105,8 @@ class PairRates:
         eff = scene.effects
         self.gravity = np.asarray(eff.gravity.g) if "gravity" in eff else None
         self.tau = eff.damping.tau if "damping" in eff else 0.0
+        self.windows = windows_of(scene) if "body_force_windows" in eff else None
+        self.reference_x = np.zeros(n)  # initial x of each particle, where the windows act
         self.ncomp = 2 * self.D
         self.calls = {"forces": 0}
         self.allocated = set()
@@ -125,6 +129,8 @@ class PairRates:
         self.calls["forces"] += 1
         if self.gravity is not None:
             acc += self.gravity
+        if self.windows is not None:
+            acc[:, 0] += self.windows.acceleration(self.reference_x, t)
         if self.tau:
             acc -= v / self.tau
         dy = np.concatenate([v, acc], axis=1)
@@ -178,7 +184,9 @@ def initial_state(scene):
     x = spam_solver.initial_positions(scene, uniform)
     v = spam_solver.initial_velocities(scene, x, uniform)
     rates = PairRates(scene, x.shape[0])
-    return np.concatenate([x, v], axis=1), _MDModel(rates), rates
+    rates.reference_x = x[:, 0].copy()
+    model = _MDModel(rates)
+    return attach(scene, np.concatenate([x, v], axis=1), model, rates, rates.mass)
 
 
 def run(scene, out_dir=None, progress=True):

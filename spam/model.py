@@ -46,10 +46,15 @@ class Model:
     yield_stress: float = 0.0
     yield_rule: int = 1
     tensile_stress: float = 0.0
+    failure_strain: float = 0.0  # plastic strain at which a particle fails (0: no such rule)
     failure_density: float = 1.0
     art_epsilon: float = 0.0
     art_n: float = 4.0
     art_w: float = 1.0  # w(dp), the weight at the initial spacing
+    surface_c: float = 0.0  # density-gradient surface potential coefficient [book 8.2]
+    curvature_c: float = 0.0  # invariant-curvature potential coefficient [book 5.7]
+    windows: object = None  # spam.loads.BodyForceWindows of book 9.4, acting at reference_x
+    reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     extra: dict = field(default_factory=dict)
 
@@ -108,6 +113,14 @@ def initial_spacing(scene) -> float:
     return ini.density ** (-1.0 / scene.domain.dimension)
 
 
+def windows_of(scene):
+    """The book 9.4 windows over the domain's x extent (the specimen's original length)."""
+    from spam.loads import BodyForceWindows
+
+    w, d = scene.effects.body_force_windows, scene.domain
+    return BodyForceWindows(d.upper[0] - d.lower[0], 0.5 * (d.upper[0] + d.lower[0]), w.peak, w.t_max, w.reading)
+
+
 def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     dim = scene.domain.dimension
     res, mat, eff = scene.resolution, scene.material, scene.effects
@@ -140,7 +153,14 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
             m.yield_stress, m.yield_rule = eff.plasticity.yield_stress, RULES[eff.plasticity.rule]
     if "tensile_failure" in eff:
         m.tensile_stress = eff.tensile_failure.stress
+        m.failure_strain = eff.tensile_failure.plastic_strain
         m.failure_density = eff.tensile_failure.density or mat.rho0
+    if "body_force_windows" in eff:
+        m.windows = windows_of(scene)
+    if "surface_tension" in eff:
+        m.surface_c = eff.surface_tension.coefficient
+    if "curvature" in eff:
+        m.curvature_c = eff.curvature.coefficient
     if "core" in eff:
         m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
     if av:

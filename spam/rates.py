@@ -17,7 +17,7 @@ from collections import Counter
 
 import numpy as np
 
-from spam import eos, passes
+from spam import density_potentials, eos, passes
 from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
 from spam.model import Model
 from spam.neighbours import CellList, wrap
@@ -42,7 +42,10 @@ class Rates:
         self.col_e = 2 * D if model.evolves_energy else -1
         self.col_rho = 2 * D + (1 if model.evolves_energy else 0) if model.continuity else -1
         self.col_s = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0) if model.elastic_eta > 0 else -1
-        self.ncomp = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0) + (2 if self.col_s >= 0 else 0)
+        # equivalent plastic strain, changed only by the radial return after each step [book 9.10 failure rule]
+        self.col_ep = self.col_s + 2 if self.col_s >= 0 and model.yield_stress > 0 else -1
+        self.ncomp = 2 * D + (self.col_e >= 0) + (self.col_rho >= 0) + (2 if self.col_s >= 0 else 0) + \
+            (self.col_ep >= 0)
         self.failed = np.zeros(0, dtype=np.bool_)  # particles that failed in tension at the last evaluation
         self.periodic = b.periodic
         self.any_periodic = bool(self.periodic.any())
@@ -79,8 +82,11 @@ class Rates:
             m = self.m
             s = np.ascontiguousarray(y[:, self.col_s:self.col_s + 2])
             failed = self.failed if self.failed.size == y.shape[0] else np.zeros(y.shape[0], dtype=np.bool_)
-            yield_and_fail(s, failed, m.yield_stress, m.yield_rule)
+            eps_p = y[:, self.col_ep].copy() if self.col_ep >= 0 else EMPTY1
+            yield_and_fail(s, failed, m.yield_stress, m.yield_rule, m.elastic_eta, eps_p)
             y[:, self.col_s:self.col_s + 2] = s
+            if self.col_ep >= 0:
+                y[:, self.col_ep] = eps_p
             if self.col_rho >= 0:
                 y[failed, self.col_rho] = m.failure_density
         if self.ghosts is not None:
@@ -170,6 +176,8 @@ class Rates:
             P_force = P.copy()
         if m.tensile_stress > 0:  # tensile failure: no stress where the mean stress -P exceeds it [book 9.13]
             broken = -P > m.tensile_stress
+            if m.failure_strain > 0:  # and where the plastic strain exceeds its limit (permanent)
+                broken |= self._extend("scalar", y[:, self.col_ep]) > m.failure_strain
             P_force[broken] = 0.0
             self.failed = broken[:N]
         if m.av_form == "particle":
@@ -234,9 +242,27 @@ class Rates:
                 passes.torque_correction(*args, torque.sum() / total, acc)
             self.calls["torque_correction"] += 1
 
+        gradient_e = EMPTY1
+        if m.surface_c or m.curvature_c:  # the density-derivative potentials [book 8.2, 5.7]
+            grad_rho = self._field("grad_rho", (N, D)) if m.surface_c else EMPTY2
+            curvature = self._field("curvature", (N, 2)) if m.curvature_c else EMPTY2
+            args = (X, mass, nb, count, m.kernel, m.norm, m.h, self.periodic, self.length)
+            density_potentials.density_derivatives(*args, grad_rho, curvature)
+            density_potentials.surface_and_curvature_forces(*args, m.surface_c, m.curvature_c, grad_rho, curvature,
+                                                            acc)
+            self.calls["density_potentials"] += 1
+            if with_energies:
+                gradient_e = np.zeros(N)
+                if m.surface_c:
+                    gradient_e += density_potentials.surface_energy(grad_rho, m.surface_c)
+                if m.curvature_c:
+                    gradient_e += density_potentials.curvature_energy(curvature, m.curvature_c)
+
         # body terms
         if m.gravity is not None:
             acc += m.gravity
+        if m.windows is not None:
+            acc[:, 0] += m.windows.acceleration(m.reference_x[:N], t)
         if m.tau and t >= m.damping_start:
             acc -= (v - v_avg if m.damping_stream else v) / m.tau
         dy = np.empty((N, self.ncomp))
@@ -249,6 +275,8 @@ class Rates:
             dy[:, self.col_e] = e_dot
         if self.col_rho >= 0:
             dy[:, self.col_rho] = rho_dot
+        if self.col_ep >= 0:
+            dy[:, self.col_ep] = 0.0
         if self.col_s >= 0:
             deviator_rate(grad_v, np.ascontiguousarray(y[:, self.col_s:self.col_s + 2]), m.elastic_eta, m.jaumann,
                           dy[:, self.col_s:self.col_s + 2])
@@ -266,11 +294,14 @@ class Rates:
         if with_energies:
             out["core_energy"] = core_e
             out["mirror_energy"] = mirror_e
+            out["gradient_energy"] = gradient_e
             out["virial"] = virial
         if self.tensor:
             out["stress"] = s_tensor[:N] * (rho * rho)[:, None, None]
         if self.col_s >= 0:
             out["deviator"] = y[:, self.col_s:self.col_s + 2]
+        if self.col_ep >= 0:
+            out["plastic_strain"] = y[:, self.col_ep]
         if T is not None:
             out["T"] = T
         return out

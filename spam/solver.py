@@ -14,6 +14,7 @@ from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, square, triangular
 from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
+from spam.projectile import SCHEMA as PROJECTILE, attach
 from spam.rates import Rates
 from spam.result import Result, run_steps
 from spam.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
@@ -52,6 +53,8 @@ SCHEMA = {
     },
     "initial": {
         "lattice": Key(str, "square", "arrangement", choices=("square", "triangular", "random", "file")),
+        "shape": Key(str, "box", "body shape: the lattice as built, or each column squeezed into the tapered bar "
+                                 "of book 9.5 spanning the domain (|y| < y_max(x))", choices=("box", "tapered_bar")),
         "counts": Key(list, [], "lattice sites per axis (square, triangular)", item=int),
         "N": Key(int, 0, "number of random points", check=non_negative),
         "spacing": Key(float, 0.0, "lattice spacing (0: from density)", check=non_negative),
@@ -81,6 +84,9 @@ SCHEMA = {
         "h": Key(float, doc="support radius of the weight function", check=positive),
         "density": Key(str, "summation", "density by summation or by the continuity equation",
                        choices=("summation", "continuity")),
+        "continuity_start": Key(str, "summed", "initial continuity density: the summed density, or the material's "
+                                               "stress-free rho0 everywhere (a solid with stress-free free surfaces, "
+                                               "book 9.13)", choices=("summed", "rho0")),
     },
     "time": {
         "dt": Key(float, doc="time step", check=positive),
@@ -92,6 +98,7 @@ SCHEMA = {
         "every": Key(int, 10, "diagnostics every this many steps", check=positive),
         "snapshots": Key(int, 0, "field snapshot every this many steps (0: first and last)", check=non_negative),
     },
+    "projectile": PROJECTILE,
     "effects": Table(effect_schemas(), "physical terms, one table each"),
 }
 
@@ -141,6 +148,10 @@ def initial_positions(scene, uniform) -> np.ndarray:
             raise SceneError(f"key 'initial.file' = {ini.file!r}: cannot read x from it ({exc})") from None
     if ini.displacement:
         x = x + ini.displacement * (2.0 * uniform(x.shape) - 1.0)
+    if ini.shape == "tapered_bar":
+        from spam.loads import taper
+
+        x = taper(x, lower, np.asarray(dom.upper, dtype=float))
     return x
 
 
@@ -201,6 +212,7 @@ def initial_state(scene):
             v = np.asarray(data["v"], dtype=float)
     xw, vw, Tw = fixed_wall_particles(scene, x)
     model = model_from_scene(scene, n + xw.shape[0], frozen=xw.shape[0])
+    model.reference_x = np.concatenate([x, xw])[:, 0].copy()
     rates = Rates(model)
     y = np.zeros((model.n, rates.ncomp))
     y[:, :dim], y[:, dim:2 * dim] = np.concatenate([x, xw]), np.concatenate([v, vw])
@@ -212,9 +224,10 @@ def initial_state(scene):
         else:
             y[:n, rates.col_e] = ini.e
         y[n:, rates.col_e] = Tw * model.cv
-    if rates.col_rho >= 0:  # continuity density starts from the summed density
-        y[:, rates.col_rho] = rates.evaluate(y, 0.0, summed_density=True)["rho"]
-    return y, model, rates
+    if rates.col_rho >= 0:  # continuity density starts from the summed density, or stress-free
+        y[:, rates.col_rho] = scene.material.rho0 if scene.resolution.continuity_start == "rho0" else \
+            rates.evaluate(y, 0.0, summed_density=True)["rho"]
+    return attach(scene, y, model, rates, model.mass)
 
 
 # ---- cross-key checks -------------------------------------------------------------------------------
@@ -300,12 +313,21 @@ def check(scene):
     if "torque_correction" in eff and (dim != 2 or not ({"viscosity", "elasticity"} & set(eff.keys()))):
         raise SceneError("effect 'torque_correction' acts on non-central (tensor-stress) pair forces in 2D: it needs "
                          "domain.dimension = 2 and effect 'viscosity' or 'elasticity'")
+    for name in ("surface_tension", "curvature"):
+        if name in eff and (dim != 2 or any(k in ("mirror", "fixed", "sheared") for k in kinds)):
+            raise SceneError(f"effect '{name}' is two-dimensional and has no image rule: it needs domain.dimension "
+                             f"= 2 and periodic or open boundaries (got {dim}D, boundaries {kinds!r})")
     if "elasticity" in eff and dim != 2:
         raise SceneError(f"effect 'elasticity' is two-dimensional (domain.dimension = {dim})")
+    if "tensile_failure" in eff and eff.tensile_failure.plastic_strain > 0 and "plasticity" not in eff:
+        raise SceneError(f"key 'effects.tensile_failure.plastic_strain' = {eff.tensile_failure.plastic_strain!r}: "
+                         "needs effect 'plasticity' (no plastic strain without it)")
     if "tensile_failure" in eff and "pressure" not in eff:
         raise SceneError("effect 'tensile_failure' tests the mean stress -P: list effect 'pressure' too")
     if "artificial_stress" in eff and "pressure" not in eff:
         raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
+    if ini.shape == "tapered_bar" and dim != 2:
+        raise SceneError(f"key 'initial.shape' = 'tapered_bar': the bar is two-dimensional (domain.dimension = {dim})")
     if ini.velocity in ROLLS and dim != 2:
         raise SceneError(f"key 'initial.velocity' = {ini.velocity!r}: roll patterns are two-dimensional")
     # the particles themselves: inside the domain wherever the boundary is not open

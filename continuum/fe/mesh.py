@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 import skfem
 
+from spam.loads import taper
+
 
 @dataclass(frozen=True)
 class Discretisation:
@@ -31,19 +33,10 @@ def rectangle(lower, upper, nx: int, ny: int, element: str = "quad") -> skfem.Me
     return kind.init_tensor(xs, ys)
 
 
-def taper_half_width(x, length, width):
-    """Book 9.5: y_max(x) = (L_y/2) [0.93 + 0.10 sin^2(pi x / L_x)], narrowest at the centre x = 0."""
-    return 0.5 * width * (0.93 + 0.10 * np.sin(np.pi * x / length) ** 2)
-
-
 def tapered_bar(lower, upper, nx: int, ny: int, element: str = "quad") -> skfem.Mesh:
     """Rectangle mesh of the bar's box with each column squeezed to |y - y_c| < y_max(x) (book 9.5)."""
     mesh = rectangle(lower, upper, nx, ny, element)
-    length, width = upper[0] - lower[0], upper[1] - lower[1]
-    xc, yc = 0.5 * (lower[0] + upper[0]), 0.5 * (lower[1] + upper[1])
-    p = mesh.p.copy()
-    p[1] = yc + (p[1] - yc) / (0.5 * width) * taper_half_width(p[0] - xc, length, width)
-    return type(mesh)(p, mesh.t)
+    return type(mesh)(np.ascontiguousarray(taper(mesh.p.T, lower, upper).T), mesh.t)
 
 
 def from_file(path) -> skfem.Mesh:

@@ -18,7 +18,8 @@ from spam.solids.plasticity import RULES
 from continuum.fe import forces
 from continuum.fe.contact import RigidDisc
 from continuum.fe.eos import EOS
-from continuum.fe.loads import BodyForceWindows, EndVelocity, end_nodes
+from continuum.fe.loads import EndVelocity, end_nodes
+from spam.loads import WINDOWS_SCHEMA, BodyForceWindows
 from continuum.fe.mesh import discretise, from_file, rectangle, tapered_bar
 from continuum.fe.model import Body, Material
 from continuum.fe.output import render, state_arrays, to_meshio
@@ -44,11 +45,7 @@ EFFECTS = {
         "coefficient": Key(float, 0.1, "Flanagan-Belytschko viscous hourglass coefficient (reduced quads)",
                            check=positive),
     },
-    "body_force_windows": {
-        "peak": Key(float, doc="extreme acceleration dF at t = t_max (book 9.4)", check=positive),
-        "t_max": Key(float, doc="time at which the amplitude reaches `peak` (grows linearly)", check=positive),
-        "reading": Key(str, "literal", "window placement (SPEC B.25)", choices=("literal", "outer")),
-    },
+    "body_force_windows": WINDOWS_SCHEMA,
 }
 
 SCHEMA = {

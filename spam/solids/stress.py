@@ -31,17 +31,22 @@ def deviator_rate(grad_v, s, eta, jaumann, out):
 
 
 @numba.njit(cache=True, parallel=True)
-def yield_and_fail(s, failed, Y, rule):
-    """In place after a step: the deviator of a particle that failed in tension (at the step's last evaluation) is
-    reset to zero; every other one returns radially onto the yield surface where it lies outside it (Y > 0)."""
+def yield_and_fail(s, failed, Y, rule, eta, plastic_strain):
+    """In place after a step: the deviator of a particle that failed (at the step's last evaluation) is reset to
+    zero; every other one returns radially onto the yield surface where it lies outside it (Y > 0), and its
+    equivalent plastic strain grows by s : (s_trial - s) / (2 eta Y), the finite elements' measure."""
+    track = plastic_strain.size > 0
     for i in numba.prange(s.shape[0]):
         if failed[i]:
             s[i, 0] = 0.0
             s[i, 1] = 0.0
         elif Y > 0.0:
-            sxx, syy, sxy, _, _ = radial_return(s[i, 0], -s[i, 0], s[i, 1], 0.0, Y, rule)
+            txx, txy = s[i, 0], s[i, 1]
+            sxx, syy, sxy, _, f = radial_return(txx, -txx, txy, 0.0, Y, rule)
             s[i, 0] = sxx
             s[i, 1] = sxy
+            if track and f > 1.0:  # s_yy = -s_xx: s : ds = 2 s_xx ds_xx + 2 s_xy ds_xy
+                plastic_strain[i] += (2.0 * sxx * (txx - sxx) + 2.0 * sxy * (txy - sxy)) / (2.0 * eta * Y)
 
 
 def mirror_deviator(s, twin, sign):

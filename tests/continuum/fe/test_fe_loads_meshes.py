@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from continuum.fe import forces
-from continuum.fe.loads import BodyForceWindows
-from continuum.fe.mesh import discretise, from_file, rectangle, taper_half_width
+from spam.loads import BodyForceWindows, taper_half_width
+from continuum.fe.mesh import discretise, from_file, rectangle
 from continuum.fe.model import Body, Material
 
 

@@ -1,0 +1,310 @@
+"""Chapter 9's solid problems, finite elements against SPAM on one scene: the tension test and penetration.
+
+Each problem pairs an FE scene with a particle scene of the same body, material, load and failure rule
+(data/scenes/book-9.4-*-tension-windows.toml, book-9.10-*-penetration.toml): both fail where the mean tensile
+stress exceeds 0.1 or the equivalent plastic strain exceeds 1.0 [book 9.10]. Both methods are measured by the same
+functions of positions and stresses:
+
+* tension: the centre-section stress against the overall strain (bar extent / original length - 1), the strain at
+  yield (where the centre stress first reaches 90 % of its maximum: the knee of the perfectly plastic curve),
+  the neck position (material x of the narrowest section at the end) and the strain at failure (where the centre
+  stress falls below 10 % of its maximum after the maximum);
+* penetration: the ball's residual speed, the plate's largest deflection relative to its centre of mass, and
+  whether the ball perforated (wholly beyond the plate's original far surface), as `continuum.fe.solver` defines.
+
+A sweep runs the particle method at several spacings dx (N = body area / dx^2, h and dt in proportion) against the
+FE run at its scene resolution, and fits observed orders where the differences fall.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.convergence import observed_order, verdict
+from spam.result.provenance import REPO
+
+SCENES = REPO / "data" / "scenes"
+
+
+@dataclass(frozen=True)
+class Problem:
+    name: str
+    fe: str
+    spam: str
+    length: float
+    width: float
+    quantities: tuple
+
+
+PROBLEMS = {
+    "tension": Problem("tension", "book-9.4-fe-tension-windows.toml", "book-9.4-spam-tension-windows.toml", 96.0,
+                       24.0, ("yield_strain", "max_stress", "neck_position", "failure_strain", "curve_difference")),
+    "penetration": Problem("penetration", "book-9.10-fe-penetration.toml", "book-9.10-spam-penetration.toml",
+                           120.0, 12.0, ("residual_velocity", "max_deflection", "perforated")),
+}
+
+
+# ---- scenes -------------------------------------------------------------------------------------------
+
+def load_overrides(problem: str, t_load: float, speed: float, t_end: float) -> list[str]:
+    """The shared load: window time t_load (tension) or ball speed (penetration), and the end time."""
+    if problem == "tension":
+        return [f"effects.body_force_windows.t_max={t_load}", f"time.t_end={t_end}"]
+    return [f"projectile.velocity=[0.0, {-speed}]", f"time.t_end={t_end}"]
+
+
+def fe_scene(problem: str, element: float, shared: list[str]):
+    from spam.scene import load_scene
+
+    p = PROBLEMS[problem]
+    nx, ny = int(round(p.length / element)), int(round(p.width / element))
+    return load_scene(SCENES / p.fe, shared + ["output.render=false", f"resolution.nx={nx}", f"resolution.ny={ny}",
+                                                        "output.observations=400", "output.snapshots=20"])
+
+
+def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], samples: int = 100):
+    """The particle scene at spacing dx: unit density (mass dx^2), h = h_dx dx, dt = dt_dx dx; the ball's contact
+    range is one spacing and its energy scale 100 per unit mass (book 9.11) times the particle mass."""
+    from spam.scene import load_scene
+
+    p = PROBLEMS[problem]
+    nx, ny = int(round(p.length / dx)), int(round(p.width / dx))
+    base = load_scene(SCENES / p.spam, shared)
+    steps = int(round(base.time.t_end / (dt_dx * dx)))
+    overrides = shared + [f"initial.counts=[{nx}, {ny}]", f"initial.spacing={dx}", f"material.mass={dx * dx}",
+                          f"resolution.h={h_dx * dx}", f"time.dt={dt_dx * dx}",
+                          f"output.every={max(1, steps // 400)}", f"output.snapshots={max(1, steps // samples)}"]
+    if problem == "penetration":
+        overrides += [f"projectile.sigma={dx}", f"projectile.epsilon={100.0 * dx * dx}"]
+    return load_scene(SCENES / p.spam, overrides)
+
+
+# ---- measurements shared by both methods ----------------------------------------------------------
+
+def tension_curve(times, strains, stresses) -> dict:
+    """Yield strain, maximum stress and failure strain from a centre-stress history (definitions above)."""
+    strains, stresses = np.asarray(strains), np.asarray(stresses)
+    peak = int(np.argmax(stresses))
+    smax = float(stresses[peak])
+    yielded = np.flatnonzero(stresses >= 0.9 * smax)
+    after = np.flatnonzero(stresses[peak:] < 0.1 * smax)
+    return {"max_stress": smax, "yield_strain": float(strains[yielded[0]]) if yielded.size else float("nan"),
+            "failure_strain": float(strains[peak + after[0]]) if after.size else float("nan"),
+            "failure_time": float(times[peak + after[0]]) if after.size else float("nan")}
+
+
+def neck_position(x0, x, bins: int) -> float:
+    """Material x (reference coordinate) of the narrowest cross-section, |x0| within the inner 3/4 of the bar."""
+    edges = np.linspace(x0.min(), x0.max(), bins + 1)
+    which = np.clip(np.digitize(x0, edges) - 1, 0, bins - 1)
+    width = np.full(bins, np.inf)
+    for b in np.unique(which):  # a few dozen bins, not particles
+        ys = x[which == b, 1]
+        width[b] = np.ptp(ys) if ys.size > 1 else np.inf
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    inner = np.abs(centres) < 0.375 * (x0.max() - x0.min())
+    return float(centres[inner][np.argmin(width[inner])])
+
+
+def curve_difference(a: dict, b: dict) -> float:
+    """RMS difference of two stress-strain curves on the strains both reach before the first one's maximum,
+    relative to b's maximum stress (b is the reference)."""
+    ea, sa, eb, sb = (np.asarray(a["strain"]), np.asarray(a["stress"]), np.asarray(b["strain"]),
+                      np.asarray(b["stress"]))
+    top = min(ea[np.argmax(sa)], eb[np.argmax(sb)])
+    grid = np.linspace(0.0, top, 50)[1:]
+    if top <= 0:
+        return float("nan")
+    fa = np.interp(grid, *_monotone(ea, sa))
+    fb = np.interp(grid, *_monotone(eb, sb))
+    return float(np.sqrt(np.mean((fa - fb) ** 2)) / max(sb.max(), 1e-300))
+
+
+def _monotone(strain, stress):
+    """The curve up to its maximum strain so far (interpolation needs increasing abscissae)."""
+    keep = np.concatenate([[True], strain[1:] > np.maximum.accumulate(strain)[:-1]])
+    return strain[keep], stress[keep]
+
+
+# ---- one run of each method ---------------------------------------------------------------------
+
+def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=True) -> dict:
+    from continuum.fe import solver as fe
+
+    scene = fe_scene(problem, element, shared)
+    r = fe.run(scene, out_dir=out, progress=progress)
+    s = r.series
+    row = {"method": "fe", "resolution": f"{scene.resolution.nx}x{scene.resolution.ny}", "dx": element,
+           "N": r.resolution["elements"], "h": float("nan"), "wall_s": r.wall_seconds,
+           "updates_per_second": r.counters["element_updates"] / max(r.wall_seconds, 1e-12),
+           "update_unit": "element-updates/s", "status": "ok"}
+    if problem == "tension":
+        curve = {"time": s["time"], "strain": s["strain"], "stress": s["centre_stress"]}
+        row.update(tension_curve(s["time"], s["strain"], s["centre_stress"]))
+        last = r.snapshot_arrays(-1)
+        body = fe.build_body(scene)
+        row["neck_position"] = neck_position(body.x0[:, 0], last["x"], scene.resolution.nx // 4)
+        return {"row": row, "curve": curve}
+    row.update(residual_velocity=r.final["residual_velocity"], max_deflection=r.final["max_deflection"],
+               perforated=bool(r.final["perforated"]))
+    return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
+
+
+def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], out: Path, progress=True) -> dict:
+    from spam import solver
+    from spam.result import SimulationError
+
+    scene = spam_scene(problem, dx, h_dx, dt_dx, shared)
+    status = "ok"
+    try:
+        r = solver.run(scene, out_dir=out, progress=progress)
+    except SimulationError as exc:  # blown up: a row with its status, measured up to the failure
+        status, r = f"blown up: {exc}", exc.result
+    s = r.series
+    wall = r.wall_seconds
+    updates = r.counters.get("particle_updates", 0) if r.counters else 0
+    row = {"method": "spam", "resolution": f"dx={dx:g}", "dx": dx, "N": int(r.resolution["N"]),
+           "h": h_dx * dx, "wall_s": wall, "updates_per_second": updates / max(wall, 1e-12),
+           "update_unit": "particle-updates/s", "status": status}
+    if problem == "penetration":
+        direction = -1.0 if scene.projectile.velocity[1] <= 0 else 1.0  # the plate's far surface, as in the FE
+        far = -scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
+        perforated = bool(direction * s["ball_y"][-1] - scene.projectile.radius > far)
+        speed = float(np.hypot(s["ball_vx"][-1], s["ball_vy"][-1]))
+        row.update(residual_velocity=speed if perforated else 0.0, max_deflection=float(np.max(s["deflection"])),
+                   perforated=perforated)
+        return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
+    curve = spam_tension_history(r, scene, dx)
+    row.update(tension_curve(curve["time"], curve["strain"], curve["stress"]))
+    row["neck_position"] = curve.pop("neck_position")
+    return {"row": row, "curve": curve}
+
+
+def spam_tension_history(result, scene, dx: float) -> dict:
+    """Strain, centre-section stress and neck from the run's snapshots (the same definitions as the FE probes)."""
+    rates, D = result.rates, 2
+    length0 = scene.domain.upper[0] - scene.domain.lower[0]
+    x0 = None
+    times, strains, stresses = [], [], []
+    for k in range(len(result.snapshots)):
+        a = result.snapshot_arrays(k)
+        y = a["y"]
+        f = rates.evaluate(y, float(a["time"]))
+        if x0 is None:
+            x0 = y[:, :D].copy()
+            centre = np.abs(x0[:, 0] - 0.5 * (scene.domain.lower[0] + scene.domain.upper[0])) < dx
+        x = f["x"]
+        times.append(float(a["time"]))
+        strains.append((np.ptp(x[:, 0]) + dx) / length0 - 1.0)
+        stresses.append(float(f["stress"][centre, 0, 0].mean()))
+    return {"time": times, "strain": strains, "stress": stresses,
+            "neck_position": neck_position(x0[:, 0], x, int(round(length0 / dx)) // 4)}
+
+
+# ---- the comparison -------------------------------------------------------------------------------
+
+COLUMNS = ("problem", "method", "resolution", "dx", "N", "h", "status", "wall_s", "updates_per_second",
+           "update_unit")
+
+
+def differences(rows: list[dict], problem: str) -> None:
+    """Add each particle row's difference from the FE reference (the finest FE row), quantity by quantity."""
+    fe = [r for r in rows if r["method"] == "fe"]
+    if not fe:
+        return
+    ref = min(fe, key=lambda r: r["dx"])
+    for r in rows:
+        for q in PROBLEMS[problem].quantities:
+            if q in r and q in ref and q != "perforated" and q != "curve_difference":
+                r[f"{q}_diff"] = float(r[q]) - float(ref[q])
+        if "perforated" in r and "perforated" in ref:
+            r["perforated_agrees"] = r["perforated"] == ref["perforated"]
+
+
+def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1, fe_element: float | None = None,
+            t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
+            out=Path("runs/compare-tension"), progress=True, echo=print) -> dict:
+    """FE at one resolution, then SPAM at each spacing; rows written after each run (Ctrl-C keeps them)."""
+    from comparisons.report import markdown_table, write_csv, write_json
+    from spam.result import provenance
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    if t_end is None:
+        t_end = 1.2 * t_load if problem == "tension" else 160.0
+    shared = load_overrides(problem, t_load, speed, t_end)
+    fe_element = fe_element or (1.0 if problem == "tension" else 0.5)
+    rows, curves = [], {}
+    report = {"problem": problem, "shared": shared, "h_dx": h_dx, "dt_dx": dt_dx, "provenance": provenance()}
+
+    def record(tag, res):
+        row = {"problem": problem, **res["row"]}
+        rows.append(row)
+        curves[tag] = {k: list(map(float, v)) for k, v in res["curve"].items()}
+        differences(rows, problem)
+        if problem == "tension":
+            fe_curve = curves.get("fe")
+            for r, key in zip(rows, curves):
+                if fe_curve is not None and r["method"] == "spam":
+                    r["curve_difference"] = curve_difference(curves[key], fe_curve)
+        report.update(rows=rows, fits=fits(rows, problem), curves=curves)
+        write_csv(out / "rows.csv", rows)
+        write_json(out / "comparison.json", report)
+
+    started = time.perf_counter()
+    record("fe", run_fe(problem, fe_element, shared, out / f"fe-{fe_element:g}", progress))
+    for dx in dxs:
+        record(f"spam-{dx:g}", run_spam(problem, dx, h_dx, dt_dx, shared, out / f"spam-dx{dx:g}", progress))
+    plots(out, problem, rows, curves)
+    show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))
+                                                      or k in PROBLEMS[problem].quantities]
+    echo(markdown_table(rows, list(dict.fromkeys(show))))
+    for f in report["fits"]:
+        echo(f["verdict"])
+    echo(f"total wall {time.perf_counter() - started:.0f} s; wrote {out / 'rows.csv'}, {out / 'comparison.json'}")
+    return report
+
+
+def fits(rows: list[dict], problem: str) -> list[dict]:
+    """Observed order of each particle-FE difference in 1/dx (= N^(1/2) at fixed body size)."""
+    spam = [r for r in rows if r["method"] == "spam" and r["status"] == "ok"]
+    out = []
+    for q in PROBLEMS[problem].quantities:
+        key = "curve_difference" if q == "curve_difference" else f"{q}_diff"
+        pts = [(1.0 / r["dx"], r[key]) for r in spam if key in r and np.isfinite(r[key])]
+        if not pts:
+            continue
+        fit = observed_order([p[0] for p in pts], [p[1] for p in pts])
+        out.append({"quantity": q, **fit, "verdict": verdict(f"{problem} {q} (SPAM - FE)", fit)})
+    return out
+
+
+def plots(out: Path, problem: str, rows: list[dict], curves: dict):
+    """The response curves of every run on one plot, and the error against wall time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    for tag, c in curves.items():
+        if problem == "tension":
+            a.plot(c["strain"], c["stress"], label=tag)
+        else:
+            a.plot(c["time"], c["ball_vy"], label=tag)
+    a.set(xlabel="strain" if problem == "tension" else "time",
+          ylabel="centre-section stress" if problem == "tension" else "ball v_y", title=problem)
+    a.legend()
+    q = PROBLEMS[problem].quantities[0]
+    pts = [(r["wall_s"], abs(r.get(f"{q}_diff", np.nan)), r["resolution"]) for r in rows if r["method"] == "spam"]
+    for w, e, label in pts:
+        b.loglog([w], [max(e, 1e-12)], "o")
+        b.annotate(label, (w, max(e, 1e-12)))
+    b.set(xlabel="wall time [s]", ylabel=f"|{q} SPAM - FE|", title="error against cost")
+    fig.tight_layout()
+    fig.savefig(out / f"compare-{problem}.png", dpi=120)
+    plt.close(fig)
