@@ -86,6 +86,8 @@ def cmd_compare(args) -> int:
     from comparisons import rayleigh_benard as rb
 
     _threads(args.threads)
+    if args.problem in ("tension", "penetration"):
+        return compare_solid(args)
     if args.rescore:
         rb.rescore(Path(args.out or Path("runs") / f"compare-{args.problem}"), progress=not args.quiet)
         return 0
@@ -98,6 +100,18 @@ def cmd_compare(args) -> int:
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
                progress=not args.quiet, T_floor=args.T_floor)
+    return 0
+
+
+def compare_solid(args) -> int:
+    from comparisons import solids
+
+    tension = args.problem == "tension"
+    dxs = args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5])
+    t_load = args.t_load or (500.0 if args.quick else 2000.0)
+    out = Path(args.out or Path("runs") / f"compare-{args.problem}")
+    solids.compare(args.problem, tuple(dxs), args.h_dx, args.dt_dx, args.fe_element or None, t_load, args.speed,
+                   args.t_end or None, out, progress=not args.quiet, threshold=args.threshold)
     return 0
 
 
@@ -139,11 +153,30 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=cmd_bench)
 
     c = sub.add_parser("compare", help="SPAM against a continuum solver on one problem: error tables, orders, cost",
-                       description="Run the grid (finite-difference) reference and SPAM at a list of N and h/dx on "
-                                   "the book 5.10 Rayleigh-Benard problem (book scaling: unit spacing, H = "
+                       description="rayleigh-benard: run the grid (finite-difference) reference and SPAM at a list "
+                                   "of N and h/dx on the book 5.10 problem (book scaling: unit spacing, H = "
                                    "sqrt(N/2), g = 1/H, nu = D_T = H/200), interpolate SPAM onto the grid and report "
-                                   "KE, field and Nusselt errors, observed orders, wall time and throughput.")
-    c.add_argument("problem", choices=["rayleigh-benard"], help="the comparison to run")
+                                   "KE, field and Nusselt errors, observed orders, wall time and throughput. "
+                                   "tension, penetration: run the finite elements and SPAM at a list of particle "
+                                   "spacings on one scene of book chapter 9 (same body, material, load and failure "
+                                   "rules) and report the stress-strain curve, yield and failure strains and neck "
+                                   "position, or the ball's residual speed, the plate deflection and perforation, "
+                                   "with SPAM - FE differences, observed orders, wall time and throughput.")
+    c.add_argument("problem", choices=["rayleigh-benard", "tension", "penetration"], help="the comparison to run")
+    c.add_argument("--dx", type=float, nargs="+",
+                   help="tension/penetration: particle spacings (default 2 1 0.5; N = body area / dx^2)")
+    c.add_argument("--h-dx", type=float, default=3.0, dest="h_dx",
+                   help="tension/penetration: h in particle spacings (default 3, book 9.7 and 9.13)")
+    c.add_argument("--dt-dx", type=float, default=0.1, dest="dt_dx",
+                   help="tension/penetration: SPAM time step per unit spacing (default 0.1)")
+    c.add_argument("--fe-element", type=float, default=0.0, dest="fe_element",
+                   help="tension/penetration: FE element size (default: the FE scene's, 1 and 0.5)")
+    c.add_argument("--t-load", type=float, default=0.0, dest="t_load",
+                   help="tension: time over which the window load grows to its peak (default 2000; the book's "
+                        "20000 costs ten times more; --quick 500)")
+    c.add_argument("--speed", type=float, default=0.5, help="penetration: ball speed (default 0.5, book 9.10)")
+    c.add_argument("--threshold", action="store_true",
+                   help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
     c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")
     c.add_argument("--h", type=float, nargs="+", help="smoothing lengths h/dx (default: those of the sweep)")
     c.add_argument("--sweep", choices=["N", "h", "joint"], default="N",
@@ -156,12 +189,15 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--start-from", choices=["grid", "rest"], default="grid",
                    help="particles start from the grid's steady state (default) or from the book's initial rolls")
     c.add_argument("--t-end", type=float, default=0.0,
-                   help="run length in book time units (H = 50); default 1000 from the grid, 10000 from rest")
+                   help="run length; rayleigh-benard in book time units (H = 50), default 1000 from the grid, "
+                        "10000 from rest; tension default 1.2 t_load; penetration default 160")
     c.add_argument("--dt", type=float, default=0.2, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
     c.add_argument("--T-floor", type=float, default=None, dest="T_floor",
                    help="lowest image temperature at the floor and ceiling mirrors (default: none, the book's rule)")
     c.add_argument("--grid", type=int, default=0, help="grid zones across the reference (default 100: 100 x 50)")
-    c.add_argument("--quick", action="store_true", help="N = 450 and 1250 for 100 book time units (about a minute)")
+    c.add_argument("--quick", action="store_true",
+                   help="rayleigh-benard: N = 450 and 1250 for 100 book time units; tension/penetration: dx = 2 and "
+                        "1 (tension t_load 500); about a minute each")
     c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
     c.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")

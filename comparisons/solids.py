@@ -6,7 +6,7 @@ stress exceeds 0.1 or the equivalent plastic strain exceeds 1.0 [book 9.10]. Bot
 functions of positions and stresses:
 
 * tension: the centre-section stress against the overall strain (bar extent / original length - 1), the strain at
-  yield (where the centre stress first reaches 90 % of its maximum: the knee of the perfectly plastic curve),
+  yield (where the centre stress first reaches the flow stress Y of uniaxial tension, book 2.9),
   the neck position (material x of the narrowest section at the end) and the strain at failure (where the centre
   stress falls below 10 % of its maximum after the maximum);
 * penetration: the ball's residual speed, the plate's largest deflection relative to its centre of mass, and
@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.convergence import observed_order, verdict
+from spam.projectile import perforated as went_through
 from spam.result.provenance import REPO
 
 SCENES = REPO / "data" / "scenes"
@@ -85,16 +86,24 @@ def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[
 
 # ---- measurements shared by both methods ----------------------------------------------------------
 
-def tension_curve(times, strains, stresses) -> dict:
+def tension_curve(times, strains, stresses, flow_stress: float) -> dict:
     """Yield strain, maximum stress and failure strain from a centre-stress history (definitions above)."""
     strains, stresses = np.asarray(strains), np.asarray(stresses)
     peak = int(np.argmax(stresses))
     smax = float(stresses[peak])
-    yielded = np.flatnonzero(stresses >= 0.9 * smax)
+    yielded = np.flatnonzero(stresses >= flow_stress)
     after = np.flatnonzero(stresses[peak:] < 0.1 * smax)
     return {"max_stress": smax, "yield_strain": float(strains[yielded[0]]) if yielded.size else float("nan"),
             "failure_strain": float(strains[peak + after[0]]) if after.size else float("nan"),
             "failure_time": float(times[peak + after[0]]) if after.size else float("nan")}
+
+
+def flow_stress(scene) -> float:
+    """Uniaxial flow stress sigma_xx at yield: Y for the longitudinal rule, 2 Y for the shear rule (book 9.13)."""
+    fx = scene.effects
+    Y, rule = (fx.plasticity.yield_strength, fx.plasticity.rule) if scene.solver == "fe" else \
+        (fx.plasticity.yield_stress, fx.plasticity.rule)
+    return {"longitudinal_2d": Y, "shear": 2.0 * Y}[rule]
 
 
 def neck_position(x0, x, bins: int) -> float:
@@ -144,7 +153,7 @@ def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=
            "update_unit": "element-updates/s", "status": "ok"}
     if problem == "tension":
         curve = {"time": s["time"], "strain": s["strain"], "stress": s["centre_stress"]}
-        row.update(tension_curve(s["time"], s["strain"], s["centre_stress"]))
+        row.update(tension_curve(s["time"], s["strain"], s["centre_stress"], flow_stress(scene)))
         last = r.snapshot_arrays(-1)
         body = fe.build_body(scene)
         row["neck_position"] = neck_position(body.x0[:, 0], last["x"], scene.resolution.nx // 4)
@@ -159,27 +168,28 @@ def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[st
     from spam.result import SimulationError
 
     scene = spam_scene(problem, dx, h_dx, dt_dx, shared)
-    status = "ok"
+    base = {"method": "spam", "resolution": f"dx={dx:g}", "dx": dx, "h": h_dx * dx}
     try:
         r = solver.run(scene, out_dir=out, progress=progress)
-    except SimulationError as exc:  # blown up: a row with its status, measured up to the failure
-        status, r = f"blown up: {exc}", exc.result
+    except SimulationError as exc:  # blown up: a row that says where and when; the last good state is on disk
+        return {"row": {**base, "N": int(np.prod(scene.initial.counts)), "status": f"blown up: {exc}",
+                        "wall_s": float("nan"), "updates_per_second": float("nan"),
+                        "update_unit": "particle-updates/s"}, "curve": {}}
     s = r.series
     wall = r.wall_seconds
-    updates = r.counters.get("particle_updates", 0) if r.counters else 0
-    row = {"method": "spam", "resolution": f"dx={dx:g}", "dx": dx, "N": int(r.resolution["N"]),
-           "h": h_dx * dx, "wall_s": wall, "updates_per_second": updates / max(wall, 1e-12),
-           "update_unit": "particle-updates/s", "status": status}
+    row = {**base, "N": int(r.resolution["N"]), "wall_s": wall,
+           "updates_per_second": r.counters["particle_updates"] / max(wall, 1e-12),
+           "update_unit": "particle-updates/s", "status": "ok"}
     if problem == "penetration":
         direction = -1.0 if scene.projectile.velocity[1] <= 0 else 1.0  # the plate's far surface, as in the FE
-        far = -scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
-        perforated = bool(direction * s["ball_y"][-1] - scene.projectile.radius > far)
+        far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
+        perforated = went_through(s["ball_y"][-1], scene.projectile.radius, direction, far, s["body_shift"][-1])
         speed = float(np.hypot(s["ball_vx"][-1], s["ball_vy"][-1]))
         row.update(residual_velocity=speed if perforated else 0.0, max_deflection=float(np.max(s["deflection"])),
                    perforated=perforated)
         return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
     curve = spam_tension_history(r, scene, dx)
-    row.update(tension_curve(curve["time"], curve["strain"], curve["stress"]))
+    row.update(tension_curve(curve["time"], curve["strain"], curve["stress"], flow_stress(scene)))
     row["neck_position"] = curve.pop("neck_position")
     return {"row": row, "curve": curve}
 
@@ -227,7 +237,7 @@ def differences(rows: list[dict], problem: str) -> None:
 
 def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1, fe_element: float | None = None,
             t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
-            out=Path("runs/compare-tension"), progress=True, echo=print) -> dict:
+            out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False) -> dict:
     """FE at one resolution, then SPAM at each spacing; rows written after each run (Ctrl-C keeps them)."""
     from comparisons.report import markdown_table, write_csv, write_json
     from spam.result import provenance
@@ -259,6 +269,9 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1,
     record("fe", run_fe(problem, fe_element, shared, out / f"fe-{fe_element:g}", progress))
     for dx in dxs:
         record(f"spam-{dx:g}", run_spam(problem, dx, h_dx, dt_dx, shared, out / f"spam-dx{dx:g}", progress))
+    if threshold and problem == "penetration":
+        report["thresholds"] = thresholds(dxs, h_dx, dt_dx, fe_element, t_end, out / "threshold", echo)
+        write_json(out / "comparison.json", report)
     plots(out, problem, rows, curves)
     show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))
                                                       or k in PROBLEMS[problem].quantities]
@@ -267,6 +280,38 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1,
         echo(f["verdict"])
     echo(f"total wall {time.perf_counter() - started:.0f} s; wrote {out / 'rows.csv'}, {out / 'comparison.json'}")
     return report
+
+
+def perforation_threshold(perforates, low=0.25, high=1.0, tolerance=0.05):
+    """Bisection on the ball speed between a speed that does not perforate and one that does."""
+    history = []
+    if not perforates(high):
+        return {"threshold": float("nan"), "note": f"no perforation at {high}", "history": history}
+    while high - low > tolerance:
+        mid = 0.5 * (low + high)
+        p = perforates(mid)
+        history.append({"speed": mid, "perforated": p})
+        low, high = (low, mid) if p else (mid, high)
+    return {"threshold": 0.5 * (low + high), "uncertainty": 0.5 * (high - low), "history": history}
+
+
+def thresholds(dxs, h_dx, dt_dx, fe_element, t_end, out: Path, echo=print) -> list[dict]:
+    """The perforation threshold speed of the FE run and of SPAM at each spacing."""
+    def fe_perforates(v):
+        shared = load_overrides("penetration", 0.0, v, t_end)
+        return run_fe("penetration", fe_element, shared, out / f"fe-v{v:.4f}", False)["row"]["perforated"]
+
+    rows = [{"method": "fe", "dx": fe_element, **perforation_threshold(fe_perforates)}]
+    for dx in dxs:
+        def spam_perforates(v, dx=dx):
+            shared = load_overrides("penetration", 0.0, v, t_end)
+            return run_spam("penetration", dx, h_dx, dt_dx, shared, out / f"spam-dx{dx:g}-v{v:.4f}",
+                            False)["row"]["perforated"]
+        rows.append({"method": "spam", "dx": dx, **perforation_threshold(spam_perforates)})
+    for r in rows:
+        echo(f"perforation threshold, {r['method']} dx = {r['dx']:g}: {r['threshold']:.3f} +- "
+             f"{r.get('uncertainty', float('nan')):.3f}")
+    return rows
 
 
 def fits(rows: list[dict], problem: str) -> list[dict]:

@@ -48,7 +48,7 @@ def diagnostics(model, fields: dict) -> dict:
         out["ball_kinetic"] = 0.5 * bl["mass"] * float(bl["v"] @ bl["v"])
         out["contact"] = bl["contact_energy"]
         if "deflection" in bl:
-            out["deflection"] = bl["deflection"]
+            out["deflection"], out["body_shift"] = bl["deflection"], bl["body_shift"]
         ball = out["ball_kinetic"] + out["contact"]
     out.update(kinetic=kinetic, internal=internal, gravitational=gravitational, core=core, mirror=mirror,
                total=kinetic + internal + gravitational + core + mirror + elastic + ball + gradient)

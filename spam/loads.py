@@ -22,6 +22,12 @@ def taper_half_width(x, length, width):
     return 0.5 * width * (0.93 + 0.10 * np.sin(np.pi * x / length) ** 2)
 
 
+def taper_factor(x, lower, upper):
+    """The width of the taper at x relative to the box's: the area a squeezed lattice cell keeps."""
+    length, width = upper[0] - lower[0], upper[1] - lower[1]
+    return taper_half_width(np.asarray(x) - 0.5 * (lower[0] + upper[0]), length, width) / (0.5 * width)
+
+
 def taper(points, lower, upper):
     """Squeeze each column of points in the box [lower, upper] to |y - y_c| < y_max(x) (book 9.5)."""
     length, width = upper[0] - lower[0], upper[1] - lower[1]

@@ -52,6 +52,13 @@ class Ball:
         return force, float(self.epsilon * (u ** 4).sum()), int(inside[0]) if inside.size else -1
 
 
+def perforated(ball_y: float, radius: float, direction: float, far_surface: float, body_shift: float) -> bool:
+    """The ball has gone through: wholly beyond the plate's far surface (its original position `far_surface`,
+    carried along by the body's centre-of-mass displacement `body_shift`) in its direction of flight `direction`
+    (+-1). One definition for every method [book 9.10-9.13]."""
+    return bool(direction * (ball_y - body_shift) - radius > direction * far_surface)
+
+
 class BallRates:
     """A body's right-hand side (SPAM `Rates` or MD `PairRates`) with the ball as the state's last row."""
 
@@ -71,6 +78,10 @@ class BallRates:
         attached = count >= 0.5 * self.count0
         return float(np.max(self.direction * (u[attached] - com))) if attached.any() else 0.0
 
+    def body_shift(self, x) -> float:
+        """Displacement along y of the body's centre of mass (debris included)."""
+        return float((self.mass * (x[:, 1] - self.x0[:, 1])).sum() / self.mass.sum())
+
     def evaluate(self, y, t, with_energies=False, **kwargs):
         D = self.D
         fields = dict(self.body.evaluate(y[:-1], t, with_energies, **kwargs))
@@ -86,6 +97,7 @@ class BallRates:
                           "inside": inside}
         if with_energies:
             fields["ball"]["deflection"] = self.deflection(fields["x"], fields["count"])
+            fields["ball"]["body_shift"] = self.body_shift(fields["x"])
         return fields
 
     def __call__(self, y, t):

@@ -54,7 +54,8 @@ SCHEMA = {
     "initial": {
         "lattice": Key(str, "square", "arrangement", choices=("square", "triangular", "random", "file")),
         "shape": Key(str, "box", "body shape: the lattice as built, or each column squeezed into the tapered bar "
-                                 "of book 9.5 spanning the domain (|y| < y_max(x))", choices=("box", "tapered_bar")),
+                                 "of book 9.5 spanning the domain (|y| < y_max(x)), particle masses scaled with the "
+                                 "column's width so the density stays uniform", choices=("box", "tapered_bar")),
         "counts": Key(list, [], "lattice sites per axis (square, triangular)", item=int),
         "N": Key(int, 0, "number of random points", check=non_negative),
         "spacing": Key(float, 0.0, "lattice spacing (0: from density)", check=non_negative),
@@ -213,6 +214,11 @@ def initial_state(scene):
     xw, vw, Tw = fixed_wall_particles(scene, x)
     model = model_from_scene(scene, n + xw.shape[0], frozen=xw.shape[0])
     model.reference_x = np.concatenate([x, xw])[:, 0].copy()
+    if scene.initial.shape == "tapered_bar":  # a squeezed lattice cell keeps the area (and mass) of its column
+        from spam.loads import taper_factor
+
+        dom = scene.domain
+        model.mass[:n] *= taper_factor(x[:, 0], np.asarray(dom.lower), np.asarray(dom.upper))
     rates = Rates(model)
     y = np.zeros((model.n, rates.ncomp))
     y[:, :dim], y[:, dim:2 * dim] = np.concatenate([x, xw]), np.concatenate([v, vw])

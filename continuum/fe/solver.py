@@ -273,11 +273,15 @@ def run(scene, out_dir=None, progress=True) -> Result:
 
 
 def _perforated(body) -> bool:
-    """The disc has left the plate: wholly beyond the plate's original far surface and still moving away."""
+    """The disc has left the plate: wholly beyond the plate's far surface (moved with the body's centre of mass)
+    and still moving away (`spam.projectile.perforated`, shared with the particle methods)."""
+    from spam.projectile import perforated
+
     ball = body.projectile
     direction = 1.0 if ball.velocity[1] > 0 else -1.0
-    far = np.max(direction * body.x0[:, 1])
-    return bool(direction * ball.centre[1] - ball.radius > far)
+    far = direction * np.max(direction * body.x0[:, 1])
+    shift = float(np.sum(body.mass * (body.x[:, 1] - body.x0[:, 1])) / body.mass.sum())
+    return perforated(float(ball.centre[1]), ball.radius, direction, far, shift)
 
 
 def table(result) -> list[dict]:

@@ -1,0 +1,197 @@
+"""Book Figures 9.5, 9.6, 9.8, 9.9 and 9.10: the particle methods of chapter 9 on their own parameter sets.
+
+Each figure runs the book's scene (data/scenes/book-9.*), draws particle snapshots (with the rigid ball where there
+is one), writes the positions behind every panel as CSV, and compares what the book reports in words with what we
+measure: where the neck forms, whether the ball bounces, cracks or perforates the plate.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from comparisons.report import book_entry, write_csv  # noqa: E402
+from comparisons.solids import neck_position  # noqa: E402
+from spam.result.provenance import REPO  # noqa: E402
+
+SCENES = REPO / "data" / "scenes"
+#: tension load time of the figures: the book's 20 000 costs hours here (see README), 2000 is still quasi-static
+#: (about 25 sound crossings of the bar); --quick uses 300
+T_LOAD, T_LOAD_QUICK = 2000.0, 300.0
+
+
+def _run(scene_file: str, out: Path, overrides):
+    from spam.scene import load_scene, solver_module
+
+    scene = load_scene(SCENES / scene_file, overrides)
+    return scene, solver_module(scene.solver).run(scene, out_dir=out, progress=True)
+
+
+def _snapshot(result, time: float) -> dict:
+    """The stored snapshot nearest to `time`."""
+    k = int(np.argmin([abs(s["time"] - time) for s in result.snapshots]))
+    return result.snapshot_arrays(k)
+
+
+def _panels(path: Path, panels, title: str, ball_radius=None, columns: int = 1):
+    """Particles of each panel (label, y-state rows, ball row or None) on one figure; CSV of every panel."""
+    rows = (len(panels) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(6.5 * columns, 2.3 * rows), squeeze=False)
+    for ax, (label, x, ball) in zip(axes.ravel(), panels):
+        ax.scatter(x[:, 0], x[:, 1], s=1.0, c="k")
+        if ball is not None:
+            ax.add_patch(plt.Circle(ball, ball_radius, fill=False, color="tab:red"))
+        ax.set_aspect("equal")
+        ax.set_title(label, fontsize=9)
+        ax.axis("off")
+    for ax in axes.ravel()[len(panels):]:
+        ax.axis("off")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    for i, (label, x, ball) in enumerate(panels):
+        write_csv(path.with_name(f"{path.stem}_panel{i}.csv"), [{"x": a, "y": b} for a, b in x[:, :2]])
+
+
+# ---- tension: Figs. 9.5 and 9.6 ----------------------------------------------------------------------
+
+def _tension(out: Path, quick: bool, scene_file: str, name: str, book_text: str) -> list[dict]:
+    from spam.scene import load_scene
+
+    t_load = T_LOAD_QUICK if quick else T_LOAD
+    t_end = 1.25 * t_load
+    steps = int(round(t_end / load_scene(SCENES / scene_file).time.dt))
+    scene, result = _run(scene_file, out / "run", [f"effects.body_force_windows.t_max={t_load}",
+                                                    f"time.t_end={t_end}", f"output.snapshots={steps // 12}",
+                                                    f"output.every={max(1, steps // 400)}"])
+    x0 = result.snapshot_arrays(0)["y"][:, :2]
+    times = np.linspace(0.0, t_end, 4)[1:]
+    panels = []
+    for t in times:
+        x = _snapshot(result, t)["y"][:, :2]
+        panels.append((f"t = {t:.0f} (load {min(t / t_load, 1.0):.2f} of the maximum)", x, None))
+    _panels(out / f"{name}_snapshots.png", panels, f"{name}: {book_text}")
+    neck = neck_position(x0[:, 0], panels[-1][1], 24)
+    gap = _largest_gap(panels[-1][1])
+    return [book_entry("neck position x (book: the centre, the taper's narrowest section)", 0.0, neck,
+                       "absolute distance; relative difference undefined at 0"),
+            book_entry("separated at the end (largest gap along x > 2 spacings)", 1.0, float(gap > 2.0),
+                       f"largest gap {gap:.2f}; load time {t_load:g} (book 20000)")]
+
+
+def _largest_gap(x) -> float:
+    """Largest empty interval along x between particles (a separation of the bar into pieces)."""
+    xs = np.sort(x[:, 0])
+    return float(np.max(np.diff(xs))) if xs.size > 1 else 0.0
+
+
+def figure_9_5(out: Path, quick: bool) -> list[dict]:
+    """SPAM-like molecular dynamics tension (book 9.6): one neck at the centre, three equally spaced snapshots."""
+    return _tension(out, quick, "book-9.6-spamlike-md-tension.toml", "fig9.5",
+                    "SPAM-like MD tension, one neck at the centre (book 9.6)")
+
+
+def figure_9_6(out: Path, quick: bool) -> list[dict]:
+    """SPAM tension (book 9.7): plastic deformation, necking at the centre, then separation."""
+    return _tension(out, quick, "book-9.7-spam-tension.toml", "fig9.6",
+                    "SPAM tension: plastic necking, then separation (book 9.7)")
+
+
+# ---- penetration: Figs. 9.8, 9.9 and 9.10 --------------------------------------------------------
+
+def outcome(scene, result) -> str:
+    """'perforation' (ball wholly beyond the plate's far surface, `spam.projectile.perforated`), 'bounce' (ball
+    moving back out) or 'embedded' (neither: the ball is stopped in, or still crossing, the plate)."""
+    from spam.projectile import perforated
+
+    s = result.series
+    direction = math.copysign(1.0, scene.projectile.velocity[1])
+    far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
+    if perforated(s["ball_y"][-1], scene.projectile.radius, direction, far, s["body_shift"][-1]):
+        return "perforation"
+    if direction * s["ball_vy"][-1] < 0:
+        return "bounce"
+    return "embedded"
+
+
+def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float, extra=(),
+                 labels=None) -> tuple[list, list]:
+    """One run per speed; the panel at 4 plate thicknesses / speed after first contact (book 9.11), the outcome at
+    twice that time (the ball has then left, or stays); (panels, rows)."""
+    from spam.scene import load_scene
+
+    dt = load_scene(SCENES / scene_file).time.dt
+    panels, rows = [], []
+    for k, v in enumerate(speeds):
+        t_snap = 4.0 * thickness / v
+        steps = int(round(2.0 * t_snap / dt))
+        overrides = [f"projectile.velocity=[0.0, {-v}]", f"time.t_end={2.0 * t_snap}",
+                     f"output.snapshots={steps // 2}", f"output.every={max(1, steps // 400)}",
+                     *(extra[k] if extra else ())]
+        tag = labels[k] if labels else f"v{v:g}"
+        scene, result = _run(scene_file, out / tag, overrides)
+        snap = _snapshot(result, t_snap)["y"]
+        result_outcome = outcome(scene, result)
+        panels.append((f"{tag}: t = {t_snap:.3g}; at t = {2 * t_snap:.3g}: {result_outcome}", snap[:-1, :2],
+                       snap[-1, :2]))
+        rows.append({"run": tag, "speed": v, "outcome": result_outcome, "ball_vy_end": result.series["ball_vy"][-1],
+                     "max_deflection": float(np.max(result.series["deflection"])), "wall_s": result.wall_seconds,
+                     "R": scene.projectile.radius})
+    write_csv(out / f"{name}_runs.csv", rows)
+    return panels, rows
+
+
+def _agrees(rows, speed, expected: str) -> dict:
+    ours = next(r["outcome"] for r in rows if r["speed"] == speed)
+    return book_entry(f"v = {speed:g}: {expected} (1 = as the book)", 1.0, float(ours == expected), f"ours: {ours}")
+
+
+def figure_9_8(out: Path, quick: bool) -> list[dict]:
+    """Standard MD penetration (book 9.11) at ball speeds 1, 2, 4, 8: bounce, crack, perforation with debris."""
+    speeds = (1.0, 4.0) if quick else (1.0, 2.0, 4.0, 8.0)
+    panels, rows = _penetration(out, "book-9.11-md-penetration.toml", "fig9.8", speeds, 10.5)
+    _panels(out / "fig9.8_snapshots.png", panels, "Fig. 9.8: MD penetration, phi_{4,8} plate (book 9.11)", 5.0)
+    entries = [_agrees(rows, 1.0, "bounce"), _agrees(rows, 4.0, "perforation")]
+    if not quick:
+        entries.append(_agrees(rows, 8.0, "perforation"))
+        entries.append(book_entry("v = 2: the plate cracks, the ball neither bounces nor perforates (1 = as the "
+                                  "book)", 1.0, float(rows[1]["outcome"] == "embedded"), f"ours: {rows[1]['outcome']}"))
+    return entries
+
+
+def figure_9_9(out: Path, quick: bool) -> list[dict]:
+    """SPAM-like MD penetration (book 9.12): the slow ball bounces after plastic strain, the fast one craters."""
+    speeds = (0.5, 2.0) if quick else (0.5, 1.0, 2.0, 4.0)
+    panels, rows = _penetration(out, "book-9.12-spamlike-md-penetration.toml", "fig9.9", speeds, 10.5)
+    _panels(out / "fig9.9_snapshots.png", panels, "Fig. 9.9: SPAM-like MD penetration (book 9.12)", 5.0)
+    return [_agrees(rows, 0.5, "bounce"), _agrees(rows, speeds[-1], "perforation")]
+
+
+def figure_9_10(out: Path, quick: bool) -> list[dict]:
+    """SPAM penetration (book 9.13) at speed 1, and the sensitivity to the unstated Y and sigma_tensile: each halved
+    and doubled about the scene's Y = 0.01 B, sigma_t = 0.05 B."""
+    from spam.scene import load_scene
+
+    base = load_scene(SCENES / "book-9.13-spam-penetration.toml")
+    Y, st = base.effects.plasticity.yield_stress, base.effects.tensile_failure.stress
+    variants = [("scene", [])] if quick else [
+        ("scene", []), ("Y x 0.5", [f"effects.plasticity.yield_stress={Y / 2}"]),
+        ("Y x 2", [f"effects.plasticity.yield_stress={2 * Y}"]),
+        ("sigma_t x 0.5", [f"effects.tensile_failure.stress={st / 2}"]),
+        ("sigma_t x 2", [f"effects.tensile_failure.stress={2 * st}"])]
+    labels = [v[0] for v in variants]
+    panels, rows = _penetration(out, "book-9.13-spam-penetration.toml", "fig9.10", [1.0] * len(variants), 24.0,
+                                extra=[v[1] for v in variants],
+                                labels=[lab.replace(" ", "_") for lab in labels])
+    _panels(out / "fig9.10_snapshots.png", panels, "Fig. 9.10: SPAM penetration, speed 1, and sensitivity to Y, "
+            "sigma_t (book 9.13)", base.projectile.radius, columns=2 if len(panels) > 1 else 1)
+    return [book_entry(f"{r['run']}: perforated (book: a typical penetration)", 1.0,
+                       float(r["outcome"] == "perforation"), f"ours: {r['outcome']}, ball v_y {r['ball_vy_end']:.3f}")
+            for r in rows]
