@@ -106,12 +106,12 @@ def cmd_compare(args) -> int:
 def compare_solid(args) -> int:
     from comparisons import solids
 
-    tension = args.problem == "tension"
     dxs = args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5])
     t_load = args.t_load or (500.0 if args.quick else 2000.0)
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
-    solids.compare(args.problem, tuple(dxs), args.h_dx, args.dt_dx, args.fe_element or None, t_load, args.speed,
-                   args.t_end or None, out, progress=not args.quiet, threshold=args.threshold)
+    solids.compare(args.problem, tuple(dxs), tuple(args.h_dx), args.dt_dx, args.fe_element or None, t_load, args.speed,
+                   args.t_end or None, out, progress=not args.quiet, threshold=args.threshold,
+                   spam_set=tuple(args.spam_set))
     return 0
 
 
@@ -165,8 +165,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("problem", choices=["rayleigh-benard", "tension", "penetration"], help="the comparison to run")
     c.add_argument("--dx", type=float, nargs="+",
                    help="tension/penetration: particle spacings (default 2 1 0.5; N = body area / dx^2)")
-    c.add_argument("--h-dx", type=float, default=3.0, dest="h_dx",
-                   help="tension/penetration: h in particle spacings (default 3, book 9.7 and 9.13)")
+    c.add_argument("--h-dx", type=float, nargs="+", default=[3.0], dest="h_dx",
+                   help="tension/penetration: h in particle spacings, one run per value and spacing (default 3, book "
+                        "9.7 and 9.13; an h sweep: --dx 1 --h-dx 2 2.5 3 4)")
     c.add_argument("--dt-dx", type=float, default=0.1, dest="dt_dx",
                    help="tension/penetration: SPAM time step per unit spacing (default 0.1)")
     c.add_argument("--fe-element", type=float, default=0.0, dest="fe_element",
@@ -175,6 +176,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="tension: time over which the window load grows to its peak (default 2000; the book's "
                         "20000 costs ten times more; --quick 500)")
     c.add_argument("--speed", type=float, default=0.5, help="penetration: ball speed (default 0.5, book 9.10)")
+    c.add_argument("--spam-set", action="append", default=[], metavar="KEY=VALUE", dest="spam_set",
+                   help="tension/penetration: override a key of the particle scene (repeatable), e.g. "
+                        "--spam-set effects.artificial_stress.epsilon=0.1")
     c.add_argument("--threshold", action="store_true",
                    help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
     c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")

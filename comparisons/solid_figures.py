@@ -107,14 +107,20 @@ def figure_9_6(out: Path, quick: bool) -> list[dict]:
 # ---- penetration: Figs. 9.8, 9.9 and 9.10 --------------------------------------------------------
 
 def outcome(scene, result) -> str:
-    """'perforation' (ball wholly beyond the plate's far surface, `spam.projectile.perforated`), 'bounce' (ball
-    moving back out) or 'embedded' (neither: the ball is stopped in, or still crossing, the plate)."""
+    """'perforation': the ball is wholly beyond the plate's far surface (`spam.projectile.perforated`) or coasts
+    forward through a hole it has opened (out of contact over the last tenth of the run, moving away from the plate's
+    centre of mass in its original direction); 'bounce': moving back out; 'embedded': neither."""
     from spam.projectile import perforated
 
     s = result.series
     direction = math.copysign(1.0, scene.projectile.velocity[1])
     far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
     if perforated(s["ball_y"][-1], scene.projectile.radius, direction, far, s["body_shift"][-1]):
+        return "perforation"
+    tail = max(2, len(s["time"]) // 10)
+    t, shift = np.asarray(s["time"][-tail:]), np.asarray(s["body_shift"][-tail:])
+    relative = direction * (s["ball_vy"][-1] - np.polyfit(t, shift, 1)[0])
+    if max(s["contact"][-tail:]) == 0.0 and relative > 0.0:
         return "perforation"
     if direction * s["ball_vy"][-1] < 0:
         return "bounce"

@@ -67,7 +67,8 @@ def fe_scene(problem: str, element: float, shared: list[str]):
                                                         "output.observations=400", "output.snapshots=20"])
 
 
-def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], samples: int = 100):
+def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], samples: int = 100,
+               extra=()):
     """The particle scene at spacing dx: unit density (mass dx^2), h = h_dx dx, dt = dt_dx dx; the ball's contact
     range is one spacing and its energy scale 100 per unit mass (book 9.11) times the particle mass."""
     from spam.scene import load_scene
@@ -81,7 +82,7 @@ def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[
                           f"output.every={max(1, steps // 400)}", f"output.snapshots={max(1, steps // samples)}"]
     if problem == "penetration":
         overrides += [f"projectile.sigma={dx}", f"projectile.epsilon={100.0 * dx * dx}"]
-    return load_scene(SCENES / p.spam, overrides)
+    return load_scene(SCENES / p.spam, overrides + list(extra))
 
 
 # ---- measurements shared by both methods ----------------------------------------------------------
@@ -163,21 +164,22 @@ def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=
     return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
 
 
-def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], out: Path, progress=True) -> dict:
+def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], out: Path, progress=True,
+             extra=()) -> dict:
     from spam import solver
     from spam.result import SimulationError
 
-    scene = spam_scene(problem, dx, h_dx, dt_dx, shared)
+    scene = spam_scene(problem, dx, h_dx, dt_dx, shared, extra=extra)
     base = {"method": "spam", "resolution": f"dx={dx:g}", "dx": dx, "h": h_dx * dx}
     try:
         r = solver.run(scene, out_dir=out, progress=progress)
     except SimulationError as exc:  # blown up: a row that says where and when; the last good state is on disk
-        return {"row": {**base, "N": int(np.prod(scene.initial.counts)), "status": f"blown up: {exc}",
+        return {"row": {**base, "h_dx": h_dx, "N": int(np.prod(scene.initial.counts)), "status": f"blown up: {exc}",
                         "wall_s": float("nan"), "updates_per_second": float("nan"),
                         "update_unit": "particle-updates/s"}, "curve": {}}
     s = r.series
     wall = r.wall_seconds
-    row = {**base, "N": int(r.resolution["N"]), "wall_s": wall,
+    row = {**base, "h_dx": h_dx, "N": int(r.resolution["N"]), "wall_s": wall,
            "updates_per_second": r.counters["particle_updates"] / max(wall, 1e-12),
            "update_unit": "particle-updates/s", "status": "ok"}
     if problem == "penetration":
@@ -217,7 +219,7 @@ def spam_tension_history(result, scene, dx: float) -> dict:
 
 # ---- the comparison -------------------------------------------------------------------------------
 
-COLUMNS = ("problem", "method", "resolution", "dx", "N", "h", "status", "wall_s", "updates_per_second",
+COLUMNS = ("problem", "method", "resolution", "dx", "N", "h", "h_dx", "status", "wall_s", "updates_per_second",
            "update_unit")
 
 
@@ -235,10 +237,12 @@ def differences(rows: list[dict], problem: str) -> None:
             r["perforated_agrees"] = r["perforated"] == ref["perforated"]
 
 
-def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1, fe_element: float | None = None,
+def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_element: float | None = None,
             t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
-            out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False) -> dict:
-    """FE at one resolution, then SPAM at each spacing; rows written after each run (Ctrl-C keeps them)."""
+            out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False, spam_set=()) -> dict:
+    """FE at one resolution, then SPAM at each spacing dx and each h/dx; rows written after each run (Ctrl-C keeps
+    them)."""
+    h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
     from comparisons.report import markdown_table, write_csv, write_json
     from spam.result import provenance
 
@@ -249,7 +253,8 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1,
     shared = load_overrides(problem, t_load, speed, t_end)
     fe_element = fe_element or (1.0 if problem == "tension" else 0.5)
     rows, curves = [], {}
-    report = {"problem": problem, "shared": shared, "h_dx": h_dx, "dt_dx": dt_dx, "provenance": provenance()}
+    report = {"problem": problem, "shared": shared, "h_dx": list(h_dxs), "dt_dx": dt_dx, "spam_set": list(spam_set),
+              "provenance": provenance()}
 
     def record(tag, res):
         row = {"problem": problem, **res["row"]}
@@ -268,9 +273,11 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx: float = 3.0, dt_dx: float = 0.1,
     started = time.perf_counter()
     record("fe", run_fe(problem, fe_element, shared, out / f"fe-{fe_element:g}", progress))
     for dx in dxs:
-        record(f"spam-{dx:g}", run_spam(problem, dx, h_dx, dt_dx, shared, out / f"spam-dx{dx:g}", progress))
+        for h in h_dxs:
+            tag = f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else "")
+            record(tag, run_spam(problem, dx, h, dt_dx, shared, out / tag, progress, spam_set))
     if threshold and problem == "penetration":
-        report["thresholds"] = thresholds(dxs, h_dx, dt_dx, fe_element, t_end, out / "threshold", echo)
+        report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, fe_element, t_end, out / "threshold", echo)
         write_json(out / "comparison.json", report)
     plots(out, problem, rows, curves)
     show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))
@@ -315,16 +322,25 @@ def thresholds(dxs, h_dx, dt_dx, fe_element, t_end, out: Path, echo=print) -> li
 
 
 def fits(rows: list[dict], problem: str) -> list[dict]:
-    """Observed order of each particle-FE difference in 1/dx (= N^(1/2) at fixed body size)."""
+    """Per h/dx, the observed order of each particle-FE difference in 1/dx (= N^(1/2) at fixed body size); at one
+    spacing with several h/dx, a plain statement of how the difference moves with h (no limit is expected there:
+    at fixed N a smaller h only means fewer neighbours)."""
     spam = [r for r in rows if r["method"] == "spam" and r["status"] == "ok"]
     out = []
     for q in PROBLEMS[problem].quantities:
         key = "curve_difference" if q == "curve_difference" else f"{q}_diff"
-        pts = [(1.0 / r["dx"], r[key]) for r in spam if key in r and np.isfinite(r[key])]
-        if not pts:
-            continue
-        fit = observed_order([p[0] for p in pts], [p[1] for p in pts])
-        out.append({"quantity": q, **fit, "verdict": verdict(f"{problem} {q} (SPAM - FE)", fit)})
+        have = [r for r in spam if key in r and np.isfinite(r[key])]
+        for h in sorted({r["h_dx"] for r in have}):
+            pts = [(1.0 / r["dx"], r[key]) for r in have if r["h_dx"] == h]
+            fit = observed_order([p[0] for p in pts], [p[1] for p in pts])
+            out.append({"quantity": q, "h_dx": h, "sweep": "N", **fit,
+                        "verdict": verdict(f"{problem} {q} (SPAM - FE), h/dx = {h:g}", fit)})
+        for dx in sorted({r["dx"] for r in have}):
+            at = sorted((r["h_dx"], r[key]) for r in have if r["dx"] == dx)
+            if len(at) > 1:
+                out.append({"quantity": q, "dx": dx, "sweep": "h", "points": len(at), "order": float("nan"),
+                            "verdict": f"{problem} {q} (SPAM - FE) at dx = {dx:g} against h/dx: " +
+                            ", ".join(f"{h:g}: {d:+.4g}" for h, d in at)})
     return out
 
 

@@ -1,0 +1,74 @@
+"""Coarse chapter 9 comparisons in CI: finite elements against SPAM on one scene (book 9.4-9.5 tension, 9.10
+penetration). The particle results approach the FE results as N grows; the 0.25 ball dents the plate and the 0.5
+ball perforates it, in both methods."""
+
+import json
+
+import numpy as np
+import pytest
+
+from comparisons import solids
+
+
+def _quiet(*_):
+    pass
+
+
+@pytest.fixture(scope="module")
+def penetration(tmp_path_factory):
+    out = tmp_path_factory.mktemp("penetration")
+    return {v: solids.compare("penetration", dxs=(2.0, 1.0), speed=v, t_end=200.0, out=out / f"v{v}",
+                              progress=False, echo=_quiet) | {"out": out / f"v{v}"} for v in (0.25, 0.5)}
+
+
+@pytest.fixture(scope="module")
+def tension(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tension")
+    return solids.compare("tension", dxs=(2.0, 1.0), t_load=500.0, out=out, progress=False, echo=_quiet) | \
+        {"out": out}
+
+
+def _rows(report):
+    fe = next(r for r in report["rows"] if r["method"] == "fe")
+    spam = {r["dx"]: r for r in report["rows"] if r["method"] == "spam"}
+    return fe, spam
+
+
+@pytest.mark.parametrize("speed, perforates", [(0.25, False), (0.5, True)])
+def test_perforation_regimes_agree(penetration, speed, perforates):
+    """Book 9.10: the 0.25 ball does not perforate the plate and the 0.5 ball does, in FE and in SPAM (dx = 1)."""
+    fe, spam = _rows(penetration[speed])
+    assert fe["perforated"] is perforates
+    assert spam[1.0]["perforated"] is perforates
+    assert all(r["status"] == "ok" for r in penetration[speed]["rows"])
+
+
+def test_particle_penetration_approaches_the_finite_elements(penetration):
+    """At 0.5 the ball's residual speed and the plate's deflection move towards the FE values as N grows."""
+    _, spam = _rows(penetration[0.5])
+    for q in ("residual_velocity_diff", "max_deflection_diff"):
+        assert abs(spam[1.0][q]) < abs(spam[2.0][q])
+    _, spam = _rows(penetration[0.25])
+    assert abs(spam[1.0]["max_deflection_diff"]) < abs(spam[2.0]["max_deflection_diff"])
+
+
+def test_particle_tension_approaches_the_finite_elements(tension):
+    """The SPAM stress-strain curve before necking moves towards the FE curve as N grows, and both bars yield at
+    the flow stress Y = 0.025 within strains of each other."""
+    fe, spam = _rows(tension)
+    assert spam[1.0]["curve_difference"] < spam[2.0]["curve_difference"]
+    assert abs(spam[1.0]["yield_strain_diff"]) < abs(spam[2.0]["yield_strain_diff"])
+    assert fe["max_stress"] == pytest.approx(0.025, rel=0.25)
+
+
+def test_outputs_carry_every_row_with_resolution_and_cost(tension, penetration):
+    """rows.csv and comparison.json hold every run with its resolution, wall time and throughput."""
+    for report in (tension, penetration[0.5]):
+        data = json.loads((report["out"] / "comparison.json").read_text())
+        assert len(data["rows"]) == 3
+        for r in data["rows"]:
+            assert r["wall_s"] > 0 and r["updates_per_second"] > 0 and r["N"] > 0
+        header = (report["out"] / "rows.csv").read_text().splitlines()[0]
+        assert "updates_per_second" in header and "dx" in header
+        assert (report["out"] / f"compare-{data['problem']}.png").is_file()
+        assert np.isfinite([f["order"] for f in data["fits"] if f["sweep"] == "N"]).all()
