@@ -16,6 +16,7 @@ SUITES = {
     "spam": "spam_throughput",
     "fd": "fd_throughput",
     "fe": "fe_throughput",
+    "solids": "solids_throughput",
 }
 
 

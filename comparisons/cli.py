@@ -148,7 +148,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts (default 1 2)")
     b.add_argument("--steps", type=int, default=0, help="RK4 steps per timing (default: chosen from N)")
     b.add_argument("--quick", action="store_true", help="N = 1e4 only, fewer repeats")
-    b.add_argument("--only", nargs="+", choices=["spam", "fd", "fe"], help="run only these suites")
+    b.add_argument("--only", nargs="+", choices=["spam", "fd", "fe", "solids"],
+                   help="run only these suites")
     b.add_argument("--json", metavar="PATH", help="also write the rows as JSON")
     b.set_defaults(func=cmd_bench)
 

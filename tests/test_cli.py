@@ -78,3 +78,17 @@ def test_reproduce_writes_png_csv_and_summary(tmp_path, capsys):
     assert set(entry) >= {"name", "book", "ours", "relative_difference"}
     assert abs(entry["relative_difference"]) < 1e-5  # five digits of the book's E = 16
     assert (out / "fig1.7-energy.png").stat().st_size > 1000 and (out / "fig1.7-energy.csv").exists()
+
+
+def test_compare_penetration_writes_rows_and_rejects_a_bad_particle_key(tmp_path, capsys):
+    """`spamcv compare penetration`: FE and SPAM rows with cost; a bad --spam-set names the key (exit 2)."""
+    import json
+
+    out = tmp_path / "pen"
+    assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out)]) == 0
+    rows = json.loads((out / "comparison.json").read_text())["rows"]
+    assert [r["method"] for r in rows] == ["fe", "spam"] and all(r["wall_s"] > 0 for r in rows)
+    assert "| spam |" in capsys.readouterr().out
+    assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out),
+                 "--spam-set", "effects.plasticity.yield_stress=-1"]) == 2
+    assert "effects.plasticity.yield_stress" in capsys.readouterr().err

@@ -135,3 +135,33 @@ def test_spamlike_md_conserves_energy_and_momenta():
         assert np.ptp(s["angular_momentum"]) < 1e-7 * abs(s["angular_momentum"][0])
     assert drift[0.005] < 1e-7
     assert np.log2(drift[0.01] / drift[0.005]) > 3.0
+
+
+def test_md_tension_loads_are_calibrated_to_the_reported_total():
+    """Book 9.3 / SPEC B.25: at t = 618 the windows pull each half of the phi_{4,8} crystal with about 130."""
+    scene = _scene("book-9.3-md-tension.toml")
+    module = solver_module("md")
+    y, model, rates = module.initial_state(scene)
+    f = rates.evaluate(y, 618.0)
+    load = model.mass * f["dy"][:, 2]
+    x = y[:, 0]
+    assert load[x > 0].sum() == pytest.approx(130.0, rel=0.03)
+    assert load[x < 0].sum() == pytest.approx(-130.0, rel=0.03)
+
+
+def test_figure_outcomes():
+    """Perforation (beyond the far surface, or coasting out of contact through the hole), bounce, embedded."""
+    from types import SimpleNamespace
+
+    from comparisons.solid_figures import outcome
+
+    scene = _scene("book-9.11-md-penetration.toml")
+    t = list(np.linspace(0.0, 10.0, 20))
+
+    def run(ball_y, ball_vy, contact, shift=0.0):
+        return SimpleNamespace(series={"time": t, "ball_y": [ball_y] * 20, "ball_vy": [ball_vy] * 20,
+                                       "contact": [contact] * 20, "body_shift": [shift] * 20})
+    assert outcome(scene, run(-11.0, -0.5, 0.0)) == "perforation"
+    assert outcome(scene, run(0.0, -0.2, 0.0)) == "perforation"  # coasting through its hole
+    assert outcome(scene, run(0.0, -0.2, 3.0)) == "embedded"  # still pushing
+    assert outcome(scene, run(8.0, 0.3, 0.0)) == "bounce"
