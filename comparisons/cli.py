@@ -179,7 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--speed", type=float, default=0.5, help="penetration: ball speed (default 0.5, book 9.10)")
     c.add_argument("--spam-set", action="append", default=[], metavar="KEY=VALUE", dest="spam_set",
                    help="tension/penetration: override a key of the particle scene (repeatable), e.g. "
-                        "--spam-set effects.artificial_stress.epsilon=0.1")
+                        "--spam-set effects.artificial_stress.epsilon=0.1; an effect off: effects.artificial_stress=false")
     c.add_argument("--threshold", action="store_true",
                    help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
     c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")

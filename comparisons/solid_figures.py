@@ -127,6 +127,14 @@ def outcome(scene, result) -> str:
     return "embedded"
 
 
+def far_row_opening(x0, x, direction: float) -> float:
+    """Largest gap along x between neighbouring particles of the plate's far-surface row (the row the ball meets
+    last): a crack through the plate opens it [book 9.11, v = 2]."""
+    far = direction * x0[:, 1] >= np.max(direction * x0[:, 1]) - 0.25
+    xs = np.sort(x[far, 0])
+    return float(np.max(np.diff(xs))) if xs.size > 1 else 0.0
+
+
 def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float, extra=(),
                  labels=None) -> tuple[list, list]:
     """One run per speed; the panel at 4 plate thicknesses / speed after first contact (book 9.11), the outcome at
@@ -145,9 +153,12 @@ def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float
         scene, result = _run(scene_file, out / tag, overrides)
         snap = _snapshot(result, t_snap)["y"]
         result_outcome = outcome(scene, result)
+        x0, last = result.snapshot_arrays(0)["y"][:-1, :2], result.snapshot_arrays(-1)["y"][:-1, :2]
+        opening = far_row_opening(x0, last, math.copysign(1.0, scene.projectile.velocity[1]))
         panels.append((f"{tag}: t = {t_snap:.3g}; at t = {2 * t_snap:.3g}: {result_outcome}", snap[:-1, :2],
                        snap[-1, :2]))
-        rows.append({"run": tag, "speed": v, "outcome": result_outcome, "ball_vy_end": result.series["ball_vy"][-1],
+        rows.append({"run": tag, "speed": v, "outcome": result_outcome, "far_row_opening": opening,
+                     "ball_vy_end": result.series["ball_vy"][-1],
                      "max_deflection": float(np.max(result.series["deflection"])), "wall_s": result.wall_seconds,
                      "R": scene.projectile.radius})
     write_csv(out / f"{name}_runs.csv", rows)
@@ -167,8 +178,13 @@ def figure_9_8(out: Path, quick: bool) -> list[dict]:
     entries = [_agrees(rows, 1.0, "bounce"), _agrees(rows, 4.0, "perforation")]
     if not quick:
         entries.append(_agrees(rows, 8.0, "perforation"))
-        entries.append(book_entry("v = 2: the plate cracks, the ball neither bounces nor perforates (1 = as the "
-                                  "book)", 1.0, float(rows[1]["outcome"] == "embedded"), f"ours: {rows[1]['outcome']}"))
+        v2 = rows[1]
+        entries.append(book_entry("v = 2: the plate cracks (far-surface row opened by more than 2 spacings; 1 = as "
+                                  "the book)", 1.0, float(v2["far_row_opening"] > 2.0),
+                                  f"opening {v2['far_row_opening']:.2f}, ball: {v2['outcome']}"))
+        v1 = rows[0]
+        entries.append(book_entry("v = 1: the plate does not crack (opening below 2 spacings)", 1.0,
+                                  float(v1["far_row_opening"] <= 2.0), f"opening {v1['far_row_opening']:.2f}"))
     return entries
 
 

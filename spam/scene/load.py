@@ -68,6 +68,8 @@ def parse_override(text: str) -> tuple[list[str], object]:
 
 
 def apply_overrides(raw: dict, overrides) -> dict:
+    """The raw scene with each 'a.b.c=value' applied; a table set to false is removed (an effect switched off),
+    an inline table '{}' adds one."""
     out = copy.deepcopy(raw)
     for text in overrides:
         keys, value = parse_override(text)
@@ -77,7 +79,10 @@ def apply_overrides(raw: dict, overrides) -> dict:
             if not isinstance(nxt, dict):
                 raise SceneError(f"override {text!r}: '{part}' is a value, not a table")
             table = nxt
-        table[keys[-1]] = value
+        if value is False and isinstance(table.get(keys[-1]), dict):  # 'effects.xsph=false' removes a table
+            del table[keys[-1]]
+        else:
+            table[keys[-1]] = value
     return out
 
 

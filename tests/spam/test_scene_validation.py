@@ -69,6 +69,12 @@ def test_override_goes_through_the_same_validation():
     assert s.resolution.h == 2.5
 
 
+def test_override_removes_or_adds_an_effect_table():
+    """'effects.NAME=false' switches a listed effect off; 'effects.NAME={}' lists one with its defaults."""
+    s = scene_from(fluid(), overrides=["effects.pressure=false", "effects.xsph={}"])
+    assert "pressure" not in s.effects and "xsph" in s.effects
+
+
 def test_every_shipped_scene_is_valid():
     for path in sorted(SCENES.glob("*.toml")):
         load_scene(path)
