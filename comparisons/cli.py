@@ -109,6 +109,9 @@ def compare_solid(args) -> int:
     dxs = args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5])
     t_load = args.t_load or (500.0 if args.quick else 2000.0)
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
+    if args.rescore:
+        solids.rescore(out)
+        return 0
     solids.compare(args.problem, tuple(dxs), tuple(args.h_dx), args.dt_dx, args.fe_element or None, t_load, args.speed,
                    args.t_end or None, out, progress=not args.quiet, threshold=args.threshold,
                    spam_set=tuple(args.spam_set))
@@ -207,7 +210,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
     c.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
     c.add_argument("--rescore", action="store_true",
-                   help="re-evaluate the field errors of the finished runs in --out with the current code (no new runs)")
+                   help="re-evaluate the errors of the finished runs in --out with the current code (no new runs)")
     c.add_argument("--quiet", action="store_true", help="no progress bars")
     c.set_defaults(func=cmd_compare)
 

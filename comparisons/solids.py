@@ -7,7 +7,8 @@ functions of positions and stresses:
 
 * tension: the centre-section stress against the overall strain (bar extent / original length - 1), the strain at
   yield (where the centre stress first reaches the flow stress Y of uniaxial tension, book 2.9),
-  the neck position (material x of the narrowest section at the end) and the strain at failure (where the centre
+  the neck position (distance of the narrowest section from the centre, in material x, at the end: the bar is
+  symmetric, so a neck at -x is the same as one at +x) and the strain at failure (where the centre
   stress falls below 10 % of its maximum after the maximum);
 * penetration: the ball's residual speed, the plate's largest deflection relative to its centre of mass, and
   whether the ball perforated (wholly beyond the plate's original far surface), as `continuum.fe.solver` defines.
@@ -18,6 +19,7 @@ FE run at its scene resolution, and fits observed orders where the differences f
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -121,14 +123,14 @@ def neck_position(x0, x, bins: int) -> float:
 
 
 def curve_difference(a: dict, b: dict) -> float:
-    """RMS difference of two stress-strain curves on the strains both reach before the first one's maximum,
-    relative to b's maximum stress (b is the reference)."""
+    """RMS difference of a stress-strain curve from the reference b on strains up to b's maximum stress (before
+    b necks), relative to that maximum; NaN if curve a does not reach that strain."""
     ea, sa, eb, sb = (np.asarray(a["strain"]), np.asarray(a["stress"]), np.asarray(b["strain"]),
                       np.asarray(b["stress"]))
-    top = min(ea[np.argmax(sa)], eb[np.argmax(sb)])
-    grid = np.linspace(0.0, top, 50)[1:]
-    if top <= 0:
+    top = eb[np.argmax(sb)]
+    if top <= 0 or ea.max() < top:
         return float("nan")
+    grid = np.linspace(0.0, top, 50)[1:]
     fa = np.interp(grid, *_monotone(ea, sa))
     fb = np.interp(grid, *_monotone(eb, sb))
     return float(np.sqrt(np.mean((fa - fb) ** 2)) / max(sb.max(), 1e-300))
@@ -157,7 +159,7 @@ def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=
         row.update(tension_curve(s["time"], s["strain"], s["centre_stress"], flow_stress(scene)))
         last = r.snapshot_arrays(-1)
         body = fe.build_body(scene)
-        row["neck_position"] = neck_position(body.x0[:, 0], last["x"], scene.resolution.nx // 4)
+        row["neck_position"] = abs(neck_position(body.x0[:, 0], last["x"], scene.resolution.nx // 4))
         return {"row": row, "curve": curve}
     row.update(residual_velocity=r.final["residual_velocity"], max_deflection=r.final["max_deflection"],
                perforated=bool(r.final["perforated"]))
@@ -192,7 +194,7 @@ def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[st
         return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
     curve = spam_tension_history(r, scene, dx)
     row.update(tension_curve(curve["time"], curve["strain"], curve["stress"], flow_stress(scene)))
-    row["neck_position"] = curve.pop("neck_position")
+    row["neck_position"] = abs(curve.pop("neck_position"))
     return {"row": row, "curve": curve}
 
 
@@ -286,6 +288,33 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     for f in report["fits"]:
         echo(f["verdict"])
     echo(f"total wall {time.perf_counter() - started:.0f} s; wrote {out / 'rows.csv'}, {out / 'comparison.json'}")
+    return report
+
+
+def rescore(out: Path, echo=print) -> dict:
+    """Recompute the differences, curve differences and fits of a finished comparison from its comparison.json
+    (the stored rows and curves; no new runs)."""
+    from comparisons.report import markdown_table, write_csv, write_json
+
+    out = Path(out)
+    report = json.loads((out / "comparison.json").read_text())
+    problem, rows, curves = report["problem"], report["rows"], report["curves"]
+    for r in rows:
+        if "neck_position" in r:
+            r["neck_position"] = abs(r["neck_position"])
+        r.pop("curve_difference", None)
+    differences(rows, problem)
+    if problem == "tension" and "fe" in curves:
+        for r, key in zip(rows, curves):
+            if r["method"] == "spam" and curves[key]:
+                r["curve_difference"] = curve_difference(curves[key], curves["fe"])
+    report.update(rows=rows, fits=fits(rows, problem))
+    write_csv(out / "rows.csv", rows)
+    write_json(out / "comparison.json", report)
+    keys = [k for k in rows[-1] if k.endswith("_diff") or k in PROBLEMS[problem].quantities]
+    echo(markdown_table(rows, ["method", "resolution", "N", "wall_s"] + keys))
+    for f in report["fits"]:
+        echo(f["verdict"])
     return report
 
 

@@ -396,9 +396,8 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         points[:, :D] = f["x"]
         data = {"velocity": np.pad(f["v"], ((0, 0), (0, 3 - D))), "internal_energy": f["e"]}
         data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P")) if key in f})
-        if "stress" in f:  # solids: the full stress and the plastic strain [book 9.7]
-            sig = f["stress"]
-            data.update(stress_xx=sig[:, 0, 0], stress_yy=sig[:, 1, 1], stress_xy=sig[:, 0, 1])
+        if "stress" in f:  # the full stress (solids, viscous fluids) and the plastic strain [book 9.7]
+            data.update({f"stress_{'xyz'[a]}{'xyz'[b]}": f["stress"][:, a, b] for a in range(D) for b in range(a, D)})
         if "plastic_strain" in f:
             data["plastic_strain"] = f["plastic_strain"]
         mesh = meshio.Mesh(points, [("vertex", np.arange(model.n).reshape(-1, 1))], point_data=data)
