@@ -112,7 +112,7 @@ def compare_solid(args) -> int:
     if args.rescore:
         solids.rescore(out)
         return 0
-    solids.compare(args.problem, tuple(dxs), tuple(args.h_dx), args.dt_dx, args.fe_element or None, t_load, args.speed,
+    solids.compare(args.problem, tuple(dxs), tuple(args.h_dx), args.dt_dx, args.fe_element, t_load, args.speed,
                    args.t_end or None, out, progress=not args.quiet, threshold=args.threshold,
                    spam_set=tuple(args.spam_set))
     return 0
@@ -174,15 +174,17 @@ def build_parser() -> argparse.ArgumentParser:
                         "9.7 and 9.13; an h sweep: --dx 1 --h-dx 2 2.5 3 4)")
     c.add_argument("--dt-dx", type=float, default=0.1, dest="dt_dx",
                    help="tension/penetration: SPAM time step per unit spacing (default 0.1)")
-    c.add_argument("--fe-element", type=float, default=0.0, dest="fe_element",
-                   help="tension/penetration: FE element size (default: the FE scene's, 1 and 0.5)")
+    c.add_argument("--fe-element", type=float, nargs="+", default=None, dest="fe_element",
+                   help="tension/penetration: FE element sizes, the finest is the reference (default: the FE "
+                        "scene's, 1 and 0.5)")
     c.add_argument("--t-load", type=float, default=0.0, dest="t_load",
                    help="tension: time over which the window load grows to its peak (default 2000; the book's "
                         "20000 costs ten times more; --quick 500)")
     c.add_argument("--speed", type=float, default=0.5, help="penetration: ball speed (default 0.5, book 9.10)")
     c.add_argument("--spam-set", action="append", default=[], metavar="KEY=VALUE", dest="spam_set",
                    help="tension/penetration: override a key of the particle scene (repeatable), e.g. "
-                        "--spam-set effects.artificial_stress.epsilon=0.1; an effect off: effects.artificial_stress=false")
+                        "--spam-set effects.artificial_stress.epsilon=0.1; an effect off: "
+                        "effects.artificial_stress=false")
     c.add_argument("--threshold", action="store_true",
                    help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
     c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")

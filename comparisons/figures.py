@@ -17,6 +17,7 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig8.3": ("spam.reproduce:figure_8_3", "tensile instability of a stretched lattice and its remedies (book 8.3)"),
     "fig9.1": ("continuum.fe.reproduce:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
     "fig9.7": ("continuum.fe.reproduce:figure_9_7", "FE penetration of a plate by a rigid ball (book 9.10)"),
+    "fig9.3": ("comparisons.solid_figures:figure_9_3", "standard MD tension of a phi_{4,8} crystal: brittle break (book 9.3)"),
     "fig9.5": ("comparisons.solid_figures:figure_9_5", "SPAM-like MD tension of the tapered bar: one neck (book 9.6)"),
     "fig9.6": ("comparisons.solid_figures:figure_9_6", "SPAM elastic-plastic tension: necking and separation (book 9.7)"),
     "fig9.8": ("comparisons.solid_figures:figure_9_8", "MD penetration at ball speeds 1, 2, 4, 8 (book 9.11)"),

@@ -60,7 +60,61 @@ def _panels(path: Path, panels, title: str, ball_radius=None, columns: int = 1):
         write_csv(path.with_name(f"{path.stem}_panel{i}.csv"), [{"x": a, "y": b} for a, b in x[:, :2]])
 
 
-# ---- tension: Figs. 9.5 and 9.6 ----------------------------------------------------------------------
+# ---- tension: Figs. 9.3, 9.5 and 9.6 --------------------------------------------------------------------
+
+def pieces(x, reach: float = 1.5, smallest: float = 0.05) -> int:
+    """Number of fragments holding at least `smallest` of the particles (neighbours closer than `reach`)."""
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    graph = cKDTree(x).sparse_distance_matrix(cKDTree(x), reach, output_type="coo_matrix")
+    _, labels = connected_components(graph, directed=False)
+    sizes = np.bincount(labels)
+    return int((sizes >= smallest * x.shape[0]).sum())
+
+
+def figure_9_3(out: Path, quick: bool) -> list[dict]:
+    """Standard MD tension (book 9.3-9.4): a phi_{4,8} crystal pulled by the windows slips and breaks near
+    t = 618 at total loads of about +-130 (sigma_xx ~ 6, eps_xx ~ 0.10), then lies in four pieces. --quick loads
+    four times faster to the same final load."""
+    from spam.scene import load_scene
+
+    scale = 4.0 if quick else 1.0
+    base = load_scene(SCENES / "book-9.3-md-tension.toml")
+    t_max, t_end = base.effects.body_force_windows.t_max / scale, base.time.t_end / scale
+    steps = int(round(t_end / base.time.dt))
+    scene, result = _run("book-9.3-md-tension.toml", out / "run", [
+        f"effects.body_force_windows.t_max={t_max}", f"time.t_end={t_end}", f"output.snapshots={steps // 128}",
+        f"output.every={max(1, steps // 400)}"])
+    x0 = result.snapshot_arrays(0)["y"][:, :2]
+    length0, width0 = np.ptp(x0[:, 0]) + 1.0, np.ptp(x0[:, 1]) + np.sqrt(3.0) / 2.0
+    windows = result.rates.windows
+    right_profile = float((result.model.mass * windows.profile(x0[:, 0]))[x0[:, 0] > 0].sum())
+    rows = []
+    for k in range(len(result.snapshots)):
+        a = result.snapshot_arrays(k)
+        x, t = a["y"][:, :2], float(a["time"])
+        load = windows.amplitude(t) * right_profile
+        rows.append({"time": t, "strain": (np.ptp(x[:, 0]) + 1.0) / length0 - 1.0, "load": load,
+                     "sigma_xx": load / width0, "largest_gap": _largest_gap(x)})
+    write_csv(out / "fig9.3_history.csv", rows)
+    broken = [r for r in rows if r["largest_gap"] > 2.0]
+    first = broken[0] if broken else {"time": math.nan, "strain": math.nan, "load": math.nan, "sigma_xx": math.nan}
+    before = rows[max(0, rows.index(broken[0]) - 1)] if broken else rows[-1]
+    last = result.snapshot_arrays(-1)["y"][:, :2]
+    panels = [(f"t = {r['time']:.0f}, load {r['load']:.0f}", _snapshot(result, r["time"])["y"][:, :2], None)
+              for r in (rows[len(rows) // 2], before)] + [(f"t = {t_end:.0f}, {pieces(last)} pieces", last, None)]
+    _panels(out / "fig9.3_snapshots.png", panels, "Fig. 9.3: MD tension, phi_{4,8} crystal (book 9.3)")
+    time_scale = scale  # compare times on the book's load schedule
+    return [book_entry("time of the first break (gap > 2 spacings), book load schedule", 618.0,
+                       first["time"] * time_scale, "snapshots every 1/128 of the run"),
+            book_entry("total load per half at the break", 130.0, first["load"]),
+            book_entry("sigma_xx = load / width at the break", 6.0, first["sigma_xx"]),
+            book_entry("overall strain at the break (book: eps_xx near the centre)", 0.10, first["strain"]),
+            book_entry("pieces at the end", 4.0, float(pieces(last)))]
+
+
+
 
 def _tension(out: Path, quick: bool, scene_file: str, name: str, book_text: str) -> list[dict]:
     from spam.scene import load_scene

@@ -239,11 +239,27 @@ def differences(rows: list[dict], problem: str) -> None:
             r["perforated_agrees"] = r["perforated"] == ref["perforated"]
 
 
-def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_element: float | None = None,
+def score(rows: list[dict], curves: dict, problem: str) -> None:
+    """Differences from the reference (the finest FE row) and, for tension, each particle curve's difference from
+    the reference curve; rows and curves are in the same (run) order."""
+    differences(rows, problem)
+    if problem != "tension":
+        return
+    tagged = list(zip(rows, curves))
+    fe = [(r["dx"], tag) for r, tag in tagged if r["method"] == "fe"]
+    if not fe:
+        return
+    reference = curves[min(fe)[1]]
+    for r, tag in tagged:
+        if r["method"] == "spam" and curves[tag]:
+            r["curve_difference"] = curve_difference(curves[tag], reference)
+
+
+def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_element=None,
             t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
             out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False, spam_set=()) -> dict:
-    """FE at one resolution, then SPAM at each spacing dx and each h/dx; rows written after each run (Ctrl-C keeps
-    them)."""
+    """FE at each element size in `fe_element` (the finest is the reference), then SPAM at each spacing dx and
+    each h/dx; rows written after each run (Ctrl-C keeps them)."""
     h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
     from comparisons.report import markdown_table, write_csv, write_json
     from spam.result import provenance
@@ -253,7 +269,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     if t_end is None:
         t_end = 1.2 * t_load if problem == "tension" else 160.0
     shared = load_overrides(problem, t_load, speed, t_end)
-    fe_element = fe_element or (1.0 if problem == "tension" else 0.5)
+    fe_elements = tuple(np.atleast_1d(fe_element or (1.0 if problem == "tension" else 0.5)).astype(float))
     rows, curves = [], {}
     report = {"problem": problem, "shared": shared, "h_dx": list(h_dxs), "dt_dx": dt_dx, "spam_set": list(spam_set),
               "provenance": provenance()}
@@ -262,24 +278,20 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
         row = {"problem": problem, **res["row"]}
         rows.append(row)
         curves[tag] = {k: list(map(float, v)) for k, v in res["curve"].items()}
-        differences(rows, problem)
-        if problem == "tension":
-            fe_curve = curves.get("fe")
-            for r, key in zip(rows, curves):
-                if fe_curve is not None and r["method"] == "spam":
-                    r["curve_difference"] = curve_difference(curves[key], fe_curve)
+        score(rows, curves, problem)
         report.update(rows=rows, fits=fits(rows, problem), curves=curves)
         write_csv(out / "rows.csv", rows)
         write_json(out / "comparison.json", report)
 
     started = time.perf_counter()
-    record("fe", run_fe(problem, fe_element, shared, out / f"fe-{fe_element:g}", progress))
+    for element in fe_elements:
+        record(f"fe-{element:g}", run_fe(problem, element, shared, out / f"fe-{element:g}", progress))
     for dx in dxs:
         for h in h_dxs:
             tag = f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else "")
             record(tag, run_spam(problem, dx, h, dt_dx, shared, out / tag, progress, spam_set))
     if threshold and problem == "penetration":
-        report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, fe_element, t_end, out / "threshold", echo)
+        report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, out / "threshold", echo)
         write_json(out / "comparison.json", report)
     plots(out, problem, rows, curves)
     show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))
@@ -303,11 +315,7 @@ def rescore(out: Path, echo=print) -> dict:
         if "neck_position" in r:
             r["neck_position"] = abs(r["neck_position"])
         r.pop("curve_difference", None)
-    differences(rows, problem)
-    if problem == "tension" and "fe" in curves:
-        for r, key in zip(rows, curves):
-            if r["method"] == "spam" and curves[key]:
-                r["curve_difference"] = curve_difference(curves[key], curves["fe"])
+    score(rows, curves, problem)
     report.update(rows=rows, fits=fits(rows, problem))
     write_csv(out / "rows.csv", rows)
     write_json(out / "comparison.json", report)
