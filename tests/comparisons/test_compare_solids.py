@@ -72,3 +72,23 @@ def test_outputs_carry_every_row_with_resolution_and_cost(tension, penetration):
         assert "updates_per_second" in header and "dx" in header
         assert (report["out"] / f"compare-{data['problem']}.png").is_file()
         assert np.isfinite([f["order"] for f in data["fits"] if f["sweep"] == "N"]).all()
+
+
+def test_the_finest_fe_mesh_is_the_reference():
+    """With several FE meshes the differences and the curve difference are taken from the finest."""
+    strain = list(np.linspace(0.0, 0.05, 51))
+    curve = lambda top: {"strain": strain, "stress": [min(0.6 * e, top) for e in strain]}  # noqa: E731
+    rows = [{"method": "fe", "dx": 1.0, "max_stress": 0.030}, {"method": "fe", "dx": 0.5, "max_stress": 0.029},
+            {"method": "spam", "dx": 1.0, "max_stress": 0.031}]
+    curves = {"fe-1": curve(0.030), "fe-0.5": curve(0.029), "spam-dx1": curve(0.029)}
+    solids.score(rows, curves, "tension")
+    assert rows[2]["max_stress_diff"] == pytest.approx(0.002)
+    assert rows[2]["curve_difference"] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_fragments_are_counted():
+    from comparisons.solid_figures import pieces
+
+    block = np.array([(i, j) for i in range(10) for j in range(5)], dtype=float)
+    assert pieces(block) == 1
+    assert pieces(np.concatenate([block, block + [20.0, 0.0]])) == 2
