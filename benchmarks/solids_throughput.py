@@ -1,16 +1,16 @@
 """Particle solids throughput (book chapter 9): SPAM elastic-plastic bar and plate, SPAM-like MD, standard MD.
 
 particle-updates/s = N x right-hand-side evaluations / wall second (as in spam_throughput), pair interactions/s
-= that times the mean neighbour count; time to solution = the scene's run length at the measured rate.
+= that times the mean neighbour count; best of three runs of 100 RK4 steps (spam_throughput's timer); time to
+solution = the scene's run length at the measured rate.
 Run by `spamcv bench --only solids` (`--quick`: fewer steps).
 """
 
 from __future__ import annotations
 
-import time
-
 import numba
 
+from spam_throughput import _threads, best_time
 from spam.integrators import INTEGRATORS
 from spam.result.provenance import REPO
 from spam.scene import load_scene, solver_module
@@ -28,33 +28,34 @@ CASES = {
 }
 
 
-def _measure(scene_file, overrides, steps, threads):
+def _measure(scene_file, overrides, steps, repeats, threads):
+    """(N, mean neighbours, right-hand sides per second: best of `repeats` runs of `steps` RK4 steps, time to the
+    scene's t_end) for one case."""
     numba.set_num_threads(threads)
     scene = load_scene(REPO / "data" / "scenes" / scene_file, overrides)
-    module = solver_module(scene.solver)
-    y, model, rates = module.initial_state(scene)
-    step = INTEGRATORS[scene.time.integrator]
-    y = rates.post_step(step(rates, y, 0.0, scene.time.dt), scene.time.dt)  # compile outside the timing
-    calls0, start = rates.calls["forces"], time.perf_counter()
-    t = scene.time.dt
-    for _ in range(steps):
-        y = rates.post_step(step(rates, y, t, scene.time.dt), t + scene.time.dt)
-        t += scene.time.dt
-    wall = time.perf_counter() - start
-    evaluations = rates.calls["forces"] - calls0
-    neighbours = float(rates.evaluate(y, t)["count"].mean())
-    n = model.n_mobile
-    total_steps = int(round(scene.time.t_end / scene.time.dt))
-    return n, neighbours, evaluations / wall, wall / steps * total_steps, scene.time.t_end
+    y, model, rates = solver_module(scene.solver).initial_state(scene)
+    step, dt = INTEGRATORS[scene.time.integrator], scene.time.dt
+    state = {"y": y, "t": 0.0}
+
+    def advance():
+        state["y"] = rates.post_step(step(rates, state["y"], state["t"], dt), state["t"] + dt)
+        state["t"] += dt
+
+    advance()  # compile outside the timing
+    calls = rates.calls["forces"]
+    advance()
+    per_step = rates.calls["forces"] - calls
+    seconds = best_time(advance, repeats, steps)
+    neighbours = float(rates.evaluate(state["y"], state["t"])["count"].mean())
+    return model.n_mobile, neighbours, per_step / seconds, seconds * scene.time.t_end / dt, scene.time.t_end
 
 
 def run(args) -> list[dict]:
     rows = []
-    steps = 20 if args.quick else (args.steps or 200)
-    threads = sorted({t for t in (args.threads or [1]) if t <= numba.config.NUMBA_NUM_THREADS})
+    steps, repeats = (20, 1) if args.quick else (args.steps or 100, 3)
     for name, (scene_file, overrides) in CASES.items():
-        for k in threads:
-            n, neighbours, rhs_per_s, solution, t_end = _measure(scene_file, overrides, steps, k)
+        for k in _threads(args.threads):
+            n, neighbours, rhs_per_s, solution, t_end = _measure(scene_file, overrides, steps, repeats, k)
             rows.append({"benchmark": name, "N": n, "threads": k, "neighbours": round(neighbours, 1),
                          "particle_updates_per_s": round(n * rhs_per_s),
                          "pair_interactions_per_s": round(n * neighbours * rhs_per_s),

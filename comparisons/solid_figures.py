@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from comparisons.report import book_entry, write_csv  # noqa: E402
-from comparisons.solids import neck_position  # noqa: E402
+from comparisons.solids import ball_through, neck_position  # noqa: E402
 from spam.result.provenance import REPO  # noqa: E402
 
 SCENES = REPO / "data" / "scenes"
@@ -105,15 +105,12 @@ def figure_9_3(out: Path, quick: bool) -> list[dict]:
     panels = [(f"t = {r['time']:.0f}, load {r['load']:.0f}", _snapshot(result, r["time"])["y"][:, :2], None)
               for r in (rows[len(rows) // 2], before)] + [(f"t = {t_end:.0f}, {pieces(last)} pieces", last, None)]
     _panels(out / "fig9.3_snapshots.png", panels, "Fig. 9.3: MD tension, phi_{4,8} crystal (book 9.3)")
-    time_scale = scale  # compare times on the book's load schedule
     return [book_entry("time of the first break (gap > 2 spacings), book load schedule", 618.0,
-                       first["time"] * time_scale, "snapshots every 1/128 of the run"),
+                       first["time"] * scale, "snapshots every 1/128 of the run"),
             book_entry("total load per half at the break", 130.0, first["load"]),
             book_entry("sigma_xx = load / width at the break", 6.0, first["sigma_xx"]),
             book_entry("overall strain at the break (book: eps_xx near the centre)", 0.10, first["strain"]),
             book_entry("pieces at the end", 4.0, float(pieces(last)))]
-
-
 
 
 def _tension(out: Path, quick: bool, scene_file: str, name: str, book_text: str) -> list[dict]:
@@ -164,12 +161,9 @@ def outcome(scene, result) -> str:
     """'perforation': the ball is wholly beyond the plate's far surface (`spam.projectile.perforated`) or coasts
     forward through a hole it has opened (out of contact over the last tenth of the run, moving away from the plate's
     centre of mass in its original direction); 'bounce': moving back out; 'embedded': neither."""
-    from spam.projectile import perforated
-
     s = result.series
     direction = math.copysign(1.0, scene.projectile.velocity[1])
-    far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
-    if perforated(s["ball_y"][-1], scene.projectile.radius, direction, far, s["body_shift"][-1]):
+    if ball_through(scene, s):
         return "perforation"
     tail = max(2, len(s["time"]) // 10)
     t, shift = np.asarray(s["time"][-tail:]), np.asarray(s["body_shift"][-tail:])
@@ -185,8 +179,7 @@ def far_row_opening(x0, x, direction: float) -> float:
     """Largest gap along x between neighbouring particles of the plate's far-surface row (the row the ball meets
     last): a crack through the plate opens it [book 9.11, v = 2]."""
     far = direction * x0[:, 1] >= np.max(direction * x0[:, 1]) - 0.25
-    xs = np.sort(x[far, 0])
-    return float(np.max(np.diff(xs))) if xs.size > 1 else 0.0
+    return _largest_gap(x[far])
 
 
 def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float, extra=(),

@@ -101,6 +101,14 @@ def tension_curve(times, strains, stresses, flow_stress: float) -> dict:
             "failure_time": float(times[peak + after[0]]) if after.size else float("nan")}
 
 
+def ball_through(scene, series) -> bool:
+    """A particle run ends with the ball through the plate (`spam.projectile.perforated`, the FE's rule): the far
+    surface is the domain's side away from the ball, moved with the body's centre of mass."""
+    direction = -1.0 if scene.projectile.velocity[1] <= 0 else 1.0
+    far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
+    return went_through(series["ball_y"][-1], scene.projectile.radius, direction, far, series["body_shift"][-1])
+
+
 def flow_stress(scene) -> float:
     """Uniaxial flow stress sigma_xx at yield: Y for the longitudinal rule, 2 Y for the shear rule (book 9.13)."""
     fx = scene.effects
@@ -157,9 +165,8 @@ def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=
     if problem == "tension":
         curve = {"time": s["time"], "strain": s["strain"], "stress": s["centre_stress"]}
         row.update(tension_curve(s["time"], s["strain"], s["centre_stress"], flow_stress(scene)))
-        last = r.snapshot_arrays(-1)
-        body = fe.build_body(scene)
-        row["neck_position"] = abs(neck_position(body.x0[:, 0], last["x"], scene.resolution.nx // 4))
+        x0, x = r.snapshot_arrays(0)["x"], r.snapshot_arrays(-1)["x"]  # the first snapshot is the reference
+        row["neck_position"] = abs(neck_position(x0[:, 0], x, scene.resolution.nx // 4))
         return {"row": row, "curve": curve}
     row.update(residual_velocity=r.final["residual_velocity"], max_deflection=r.final["max_deflection"],
                perforated=bool(r.final["perforated"]))
@@ -185,9 +192,7 @@ def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[st
            "updates_per_second": r.counters["particle_updates"] / max(wall, 1e-12),
            "update_unit": "particle-updates/s", "status": "ok"}
     if problem == "penetration":
-        direction = -1.0 if scene.projectile.velocity[1] <= 0 else 1.0  # the plate's far surface, as in the FE
-        far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
-        perforated = went_through(s["ball_y"][-1], scene.projectile.radius, direction, far, s["body_shift"][-1])
+        perforated = ball_through(scene, s)
         speed = float(np.hypot(s["ball_vx"][-1], s["ball_vy"][-1]))
         row.update(residual_velocity=speed if perforated else 0.0, max_deflection=float(np.max(s["deflection"])),
                    perforated=perforated)

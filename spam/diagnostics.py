@@ -31,7 +31,7 @@ def diagnostics(model, fields: dict) -> dict:
     gravitational = -float((m[:, None] * x * model.gravity).sum()) if model.gravity is not None else 0.0
     core = float(fields["core_energy"].sum()) if fields["core_energy"].size else 0.0
     mirror = float(fields["mirror_energy"].sum()) if fields["mirror_energy"].size else 0.0
-    gradient = float(fields["gradient_energy"].sum()) if fields.get("gradient_energy", np.zeros(0)).size else 0.0
+    gradient = float(fields["gradient_energy"].sum()) if "gradient_energy" in fields else 0.0
     if gradient:  # the surface and curvature potentials of book 8.2 and 5.7
         out["gradient"] = gradient
     elastic = 0.0
