@@ -9,8 +9,8 @@ import time
 
 import numba
 
-from spam.result.provenance import REPO
-from spam.scene import load_scene
+from spam.core.result.provenance import REPO
+from spam.core.scene import load_scene
 
 CASES = {
     "tension": ("book-9.2-fe-tension.toml", [(48, 12), (96, 24)]),

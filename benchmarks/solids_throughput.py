@@ -12,8 +12,8 @@ import numba
 
 from spam_throughput import _threads, best_time
 from spam.integrators import INTEGRATORS
-from spam.result.provenance import REPO
-from spam.scene import load_scene, solver_module
+from spam.core.result.provenance import REPO
+from spam.core.scene import load_scene, solver_module
 
 #: case -> (scene file, overrides)
 CASES = {

@@ -22,7 +22,7 @@ SUITES = {
 
 def main(args) -> int:
     from comparisons.report import markdown_table, write_json
-    from spam.result import provenance
+    from spam.core.result import provenance
 
     chosen = args.only or list(SUITES)
     report = {"provenance": provenance(), "suites": {}}

@@ -19,7 +19,7 @@ def _threads(n):
 
 def cmd_run(args) -> int:
     from comparisons.report import markdown_table
-    from spam.scene import load_scene, solver_module
+    from spam.core.scene import load_scene, solver_module
 
     scene = load_scene(args.scene, args.set or [])
     _threads(args.threads)
@@ -37,7 +37,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_scene(args) -> int:
-    from spam.scene import document, load_scene, solver_module
+    from spam.core.scene import document, load_scene, solver_module
 
     if args.keys:
         for line in document(solver_module(args.keys).SCHEMA):
@@ -51,7 +51,7 @@ def cmd_scene(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from spam.result.provenance import REPO
+    from spam.core.result.provenance import REPO
 
     sys.path.insert(0, str(REPO / "benchmarks"))
     import throughput
@@ -62,7 +62,7 @@ def cmd_bench(args) -> int:
 def cmd_reproduce(args) -> int:
     from comparisons.figures import FIGURES, figure_function
     from comparisons.report import markdown_table, write_json
-    from spam.result import provenance
+    from spam.core.result import provenance
 
     if args.list or not args.figure:
         for name, (_, doc) in sorted(FIGURES.items()):
@@ -230,8 +230,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    from spam.result import SimulationError
-    from spam.scene import SceneError
+    from spam.core.result import SimulationError
+    from spam.core.scene import SceneError
 
     args = build_parser().parse_args(argv)
     try:

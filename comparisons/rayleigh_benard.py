@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spam.result.provenance import REPO, code_version
+from spam.core.result.provenance import REPO, code_version
 from comparisons.convergence import observed_order, verdict
 
 SCENES = REPO / "data" / "scenes"
@@ -52,7 +52,7 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
                t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None):
     """The book 5.10 scene scaled to N particles (book scaling, see the module docstring); `T_floor` bounds the
     image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images)."""
-    from spam.scene import load_scene
+    from spam.core.scene import load_scene
 
     if walls not in WALLS:
         raise ValueError(f"walls = {walls!r}: expected one of {', '.join(WALLS)}")
@@ -134,7 +134,7 @@ def converged_reference(sides: str) -> dict:
 def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = None, progress: bool = True):
     """Run (or load from `cache`) the grid solver from the book's initial rolls to its steady state."""
     from continuum.fd import solver
-    from spam.scene import load_scene
+    from spam.core.scene import load_scene
 
     ny = nx // 2
     scene = load_scene(SCENES / f"book-5.10-grid-{sides}.toml", [f"resolution.nx={nx}", f"resolution.ny={ny}"])
@@ -479,7 +479,7 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
     from comparisons.report import markdown_table, write_csv, write_json
-    from spam.result import SimulationError, provenance
+    from spam.core.result import SimulationError, provenance
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

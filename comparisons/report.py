@@ -58,6 +58,6 @@ def write_json(path, obj):
 
 def git_revision() -> str:
     """The code version every CSV/JSON row carries."""
-    from spam.result.provenance import code_version
+    from spam.core.result.provenance import code_version
 
     return code_version()

@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.convergence import observed_order, verdict
-from spam.projectile import perforated as went_through
-from spam.result.provenance import REPO
+from spam.core.perforation import perforated as went_through
+from spam.core.result.provenance import REPO
 
 SCENES = REPO / "data" / "scenes"
 
@@ -61,7 +61,7 @@ def load_overrides(problem: str, t_load: float, speed: float, t_end: float) -> l
 
 
 def fe_scene(problem: str, element: float, shared: list[str]):
-    from spam.scene import load_scene
+    from spam.core.scene import load_scene
 
     p = PROBLEMS[problem]
     nx, ny = int(round(p.length / element)), int(round(p.width / element))
@@ -73,7 +73,7 @@ def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[
                extra=()):
     """The particle scene at spacing dx: unit density (mass dx^2), h = h_dx dx, dt = dt_dx dx; the ball's contact
     range is one spacing and its energy scale 100 per unit mass (book 9.11) times the particle mass."""
-    from spam.scene import load_scene
+    from spam.core.scene import load_scene
 
     p = PROBLEMS[problem]
     nx, ny = int(round(p.length / dx)), int(round(p.width / dx))
@@ -102,7 +102,7 @@ def tension_curve(times, strains, stresses, flow_stress: float) -> dict:
 
 
 def ball_through(scene, series) -> bool:
-    """A particle run ends with the ball through the plate (`spam.projectile.perforated`, the FE's rule): the far
+    """A particle run ends with the ball through the plate (`spam.core.perforation.perforated`, the FE's rule): the far
     surface is the domain's side away from the ball, moved with the body's centre of mass."""
     direction = -1.0 if scene.projectile.velocity[1] <= 0 else 1.0
     far = scene.domain.lower[1] if direction < 0 else scene.domain.upper[1]
@@ -176,7 +176,7 @@ def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=
 def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], out: Path, progress=True,
              extra=()) -> dict:
     from spam import solver
-    from spam.result import SimulationError
+    from spam.core.result import SimulationError
 
     scene = spam_scene(problem, dx, h_dx, dt_dx, shared, extra=extra)
     base = {"method": "spam", "resolution": f"dx={dx:g}", "dx": dx, "h": h_dx * dx}
@@ -267,7 +267,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     each h/dx; rows written after each run (Ctrl-C keeps them)."""
     h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
     from comparisons.report import markdown_table, write_csv, write_json
-    from spam.result import provenance
+    from spam.core.result import provenance
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

@@ -349,7 +349,7 @@ class Ghosts:
 
     def deviator(self, s: np.ndarray) -> np.ndarray:
         """2D stress deviators (s_xx, s_xy) of the images [book 9.7]."""
-        from spam.solids.stress import mirror_deviator
+        from spam.core.solids.stress import mirror_deviator
 
         return mirror_deviator(s, self.twin, self.sign)
 

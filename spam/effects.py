@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from spam.loads import WINDOWS_SCHEMA
-from spam.scene.schema import Key, non_negative, positive
+from spam.core.loads import WINDOWS_SCHEMA
+from spam.core.scene.schema import Key, non_negative, positive
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from spam.model import boundaries_from_scene, windows_of
 from spam.projectile import attach
 from spam.neighbours import CellList, pair_vector, wrap
 from spam.threads import threads_for
-from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
+from spam.core.scene.schema import Key, SceneError, Table, positive, scene_meta
 from spam.effects import EFFECTS
 
 POTENTIALS = ("kernel", "polynomial", "mn")

@@ -53,7 +53,7 @@ class Model:
     art_w: float = 1.0  # w(dp), the weight at the initial spacing
     surface_c: float = 0.0  # density-gradient surface potential coefficient [book 8.2]
     curvature_c: float = 0.0  # invariant-curvature potential coefficient [book 5.7]
-    windows: object = None  # spam.loads.BodyForceWindows of book 9.4, acting at reference_x
+    windows: object = None  # spam.core.loads.BodyForceWindows of book 9.4, acting at reference_x
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     extra: dict = field(default_factory=dict)
@@ -115,7 +115,7 @@ def initial_spacing(scene) -> float:
 
 def windows_of(scene):
     """The book 9.4 windows over the domain's x extent (the specimen's original length)."""
-    from spam.loads import BodyForceWindows
+    from spam.core.loads import BodyForceWindows
 
     w, d = scene.effects.body_force_windows, scene.domain
     return BodyForceWindows(d.upper[0] - d.lower[0], 0.5 * (d.upper[0] + d.lower[0]), w.peak, w.t_max, w.reading)
@@ -146,7 +146,7 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     if "damping" in eff:
         m.tau, m.damping_start, m.damping_stream = eff.damping.tau, eff.damping.start, eff.damping.frame == "stream"
     if "elasticity" in eff:
-        from spam.solids.plasticity import RULES
+        from spam.core.solids.plasticity import RULES
 
         m.elastic_eta, m.jaumann = eff.elasticity.shear_modulus, "jaumann" in eff
         if "plasticity" in eff:

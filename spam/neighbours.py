@@ -13,7 +13,7 @@ import itertools
 import numba
 import numpy as np
 
-from spam.result.result import SimulationError
+from spam.core.result.result import SimulationError
 
 
 @numba.njit(cache=True, inline="always")

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spam.scene.schema import Key, SceneError, positive
+from spam.core.scene.schema import Key, SceneError, positive
 
 SCHEMA = {
     "present": Key(bool, False, "a rigid ball hits the body (book 9.11-9.13)"),
@@ -50,13 +50,6 @@ class Ball:
         magnitude = 8.0 * self.epsilon * qn * u ** 3 / self.sigma  # -d phi / d r, outward
         force[near] = (magnitude / r[near])[:, None] * d[near]
         return force, float(self.epsilon * (u ** 4).sum()), int(inside[0]) if inside.size else -1
-
-
-def perforated(ball_y: float, radius: float, direction: float, far_surface: float, body_shift: float) -> bool:
-    """The ball has gone through: wholly beyond the plate's far surface (its original position `far_surface`,
-    carried along by the body's centre-of-mass displacement `body_shift`) in its direction of flight `direction`
-    (+-1). One definition for every method [book 9.10-9.13]."""
-    return bool(direction * (ball_y - body_shift) - radius > direction * far_surface)
 
 
 class BallRates:

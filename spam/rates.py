@@ -21,7 +21,7 @@ from spam import density_potentials, eos, passes
 from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
 from spam.model import Model
 from spam.neighbours import CellList, wrap
-from spam.solids.stress import deviator_rate, yield_and_fail
+from spam.core.solids.stress import deviator_rate, yield_and_fail
 from spam.threads import threads_for
 
 EMPTY1 = np.zeros(0)

@@ -18,8 +18,8 @@ from comparisons.report import book_entry, write_csv  # noqa: E402
 from spam import md, solver  # noqa: E402
 from spam.kernels import Kernel  # noqa: E402
 from spam.profiles import density_profile  # noqa: E402
-from spam.result.provenance import REPO  # noqa: E402
-from spam.scene import load_scene  # noqa: E402
+from spam.core.result.provenance import REPO  # noqa: E402
+from spam.core.scene import load_scene  # noqa: E402
 
 SCENES = REPO / "data" / "scenes"
 

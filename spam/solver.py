@@ -8,7 +8,7 @@ from spam import eos
 from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES
 from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import effect_schemas
-from spam.initial_fields import ROLLS, linear_temperature, roll_velocity
+from spam.core.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, square, triangular
@@ -16,8 +16,8 @@ from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
 from spam.projectile import SCHEMA as PROJECTILE, attach
 from spam.rates import Rates
-from spam.result import Result, run_steps
-from spam.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
+from spam.core.result import Result, run_steps
+from spam.core.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
 
 _WALL = {
     "open": Key(bool, False, "no images on this side of a mirror axis (a free surface, e.g. an atmosphere's top)"),
@@ -150,7 +150,7 @@ def initial_positions(scene, uniform) -> np.ndarray:
     if ini.displacement:
         x = x + ini.displacement * (2.0 * uniform(x.shape) - 1.0)
     if ini.shape == "tapered_bar":
-        from spam.loads import taper
+        from spam.core.loads import taper
 
         x = taper(x, lower, np.asarray(dom.upper, dtype=float))
     return x
@@ -215,7 +215,7 @@ def initial_state(scene):
     model = model_from_scene(scene, n + xw.shape[0], frozen=xw.shape[0])
     model.reference_x = np.concatenate([x, xw])[:, 0].copy()
     if scene.initial.shape == "tapered_bar":  # a squeezed lattice cell keeps the area (and mass) of its column
-        from spam.loads import taper_factor
+        from spam.core.loads import taper_factor
 
         dom = scene.domain
         model.mass[:n] *= taper_factor(x[:, 0], np.asarray(dom.lower), np.asarray(dom.upper))

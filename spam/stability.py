@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from spam.result.provenance import REPO
+from spam.core.result.provenance import REPO
 
 SCENE = REPO / "data" / "scenes" / "book-8.3-tensile-instability.toml"
 
@@ -39,7 +39,7 @@ def growth_rate(t, ke, decades: float = 2.0) -> float:
 def run(remedy: str = "none", seed: float = 1.6e-5, overrides=(), progress=False):
     """One run of the Fig. 8.3 scene with a remedy and the seed velocity of particle 0."""
     from spam import solver
-    from spam.scene import load_scene
+    from spam.core.scene import load_scene
 
     if remedy not in REMEDIES:
         raise ValueError(f"remedy = {remedy!r}: expected one of {', '.join(REMEDIES)}")

@@ -13,7 +13,7 @@ from scipy.interpolate import RegularGridInterpolator
 
 from continuum.fd import solver
 from continuum.fd.model import BUDGET
-from spam.scene import load_scene
+from spam.core.scene import load_scene
 
 QUANTITIES = ("kinetic_energy", "nusselt_mean", "nusselt_superadiabatic")
 

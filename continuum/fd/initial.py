@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from continuum.fd.grid import Grid
-from spam.initial_fields import ROLLS, roll_velocity as shared_rolls  # noqa: F401  (ROLLS: the scene choices)
+from spam.core.initial_fields import ROLLS, roll_velocity as shared_rolls  # noqa: F401  (ROLLS: the scene choices)
 
 
 def roll_velocity(grid: Grid, pattern: str, amplitude: float) -> tuple[np.ndarray, np.ndarray]:
-    """The roll pattern of book 2.12 (`spam.initial_fields.roll_velocity`, shared with the particles) at the nodes,
+    """The roll pattern of book 2.12 (`spam.core.initial_fields.roll_velocity`, shared with the particles) at the nodes,
     with the wall nodes (and rigid side-wall nodes) exactly at rest."""
     x, y = grid.node_coordinates()
     vx, vy = shared_rolls(x, y, grid.lower, grid.upper, pattern, amplitude, grid.periodic)

@@ -1,6 +1,6 @@
 """Scene -> result for the 1D examples of chapter 2: periodic heat conduction (2.10) and Lagrangian sound (2.11).
 
-Solver name "fd1d" (see the report: `SOLVERS` in spam/scene/load.py needs `"fd1d": "continuum.fd.oned"`). A scene with
+Solver name "fd1d" (see the report: `SOLVERS` in spam/core/scene/load.py needs `"fd1d": "continuum.fd.oned"`). A scene with
 [effects.heat_conduction] and eos = "rigid" is the heat problem; eos = "rho_squared_half" (P = rho^2/2) is sound,
 optionally with [effects.artificial_viscosity].
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from continuum.fd import heat1d, sound1d
-from spam.result import Result
-from spam.scene.schema import Key, SceneError, Table, positive, scene_meta
+from spam.core.result import Result
+from spam.core.scene.schema import Key, SceneError, Table, positive, scene_meta
 
 SCHEMA = {
     "scene": scene_meta("fd1d"),

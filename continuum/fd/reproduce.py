@@ -10,7 +10,7 @@ import numpy as np
 from comparisons.report import book_entry, write_csv
 from continuum.fd import solver
 from continuum.fd.plots import plot_fields, plot_history
-from spam.scene import load_scene
+from spam.core.scene import load_scene
 
 DATA = Path(__file__).resolve().parents[2] / "data"
 SCENES = DATA / "scenes"

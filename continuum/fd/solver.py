@@ -13,8 +13,8 @@ from continuum.fd.grid import Grid
 from continuum.fd.model import BUDGET, C_P, C_V, Model
 from continuum.fd.rk4 import rk4_step
 from continuum.fd.steady import SteadyStateDetector
-from spam.result import Result, run_steps
-from spam.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
+from spam.core.result import Result, run_steps
+from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 
 _WALL = {
     "velocity": Key(str, "no_slip", "velocity condition on the wall", choices=("no_slip",)),

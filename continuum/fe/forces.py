@@ -3,7 +3,7 @@
 For each live element and quadrature point q (book 2.7, 8.6, 8.8, 2.9):
     L = grad v at the mid-step configuration,  D = (L + L^T)/2,  omega = (dv_y/dx - dv_x/dy)/2
     s <- R(omega dt) s R^T + 2 eta dt (D - tr(D)/d I)      hypoelastic deviator with exact Jaumann rotation
-    s <- radial_return(s)                                  perfect plasticity, spam.solids.plasticity
+    s <- radial_return(s)                                  perfect plasticity, spam.core.solids.plasticity
     sigma = s - (P(rho_e) + q_e) I                         mean stress from the EOS of the element density
     f_I -= sum_q sigma . grad N_I  w_q det J_q              at the new configuration
 The mean stress is element-constant (mean dilatation, rho_e = mass/area exactly: the standard remedy, after
@@ -24,8 +24,8 @@ import numba
 import numpy as np
 
 from continuum.fe.eos import bulk_modulus, pressure, stored_energy
-from spam.solids.plasticity import VON_MISES_PLANE_STRAIN, radial_return
-from spam.solids.jaumann import rotate_stress
+from spam.core.solids.plasticity import VON_MISES_PLANE_STRAIN, radial_return
+from spam.core.solids.jaumann import rotate_stress
 
 # indices into the material parameter vector `par`
 RHO0, ETA, BULK, EOS_KIND, EOS_M, EOS_N, YIELD, RULE, PLASTIC, JAUMANN, AV_LINEAR, AV_QUADRATIC, \

@@ -1,4 +1,4 @@
-"""Loads: prescribed end velocities (book 9.2); the body-force windows of book 9.4 live in `spam.loads`, shared
+"""Loads: prescribed end velocities (book 9.2); the body-force windows of book 9.4 live in `spam.core.loads`, shared
 with the particle solvers so that every method sees identical loads.
 """
 

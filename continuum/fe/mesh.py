@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import skfem
 
-from spam.loads import taper
+from spam.core.loads import taper
 
 
 @dataclass(frozen=True)

@@ -21,9 +21,9 @@ from continuum.fe import forces
 from continuum.fe.contact import RigidDisc
 from continuum.fe.eos import EOS
 from continuum.fe.loads import EndVelocity
-from spam.loads import BodyForceWindows
+from spam.core.loads import BodyForceWindows
 from continuum.fe.mesh import Discretisation, lumped_mass, node_element_index
-from spam.solids.plasticity import RULES, VON_MISES_PLANE_STRAIN
+from spam.core.solids.plasticity import RULES, VON_MISES_PLANE_STRAIN
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Fields of a body as a meshio mesh (VTU time series through spam.result) and off-screen pyvista renders."""
+"""Fields of a body as a meshio mesh (VTU time series through spam.core.result) and off-screen pyvista renders."""
 
 from __future__ import annotations
 

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.report import book_entry, write_csv
-from spam.result.provenance import REPO
-from spam.scene import load_scene
+from spam.core.result.provenance import REPO
+from spam.core.scene import load_scene
 
 SCENES = REPO / "data" / "scenes"
 REFERENCE = json.loads((REPO / "data" / "reference" / "book-9.fe-solids.json").read_text())

@@ -12,14 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from spam.result import Result, run_steps
-from spam.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
-from spam.solids.plasticity import RULES
+from spam.core.result import Result, run_steps
+from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
+from spam.core.solids.plasticity import RULES
 from continuum.fe import forces
 from continuum.fe.contact import RigidDisc
 from continuum.fe.eos import EOS
 from continuum.fe.loads import EndVelocity, end_nodes
-from spam.loads import WINDOWS_SCHEMA, BodyForceWindows
+from spam.core.loads import WINDOWS_SCHEMA, BodyForceWindows
 from continuum.fe.mesh import discretise, from_file, rectangle, tapered_bar
 from continuum.fe.model import Body, Material
 from continuum.fe.output import render, state_arrays, to_meshio
@@ -27,7 +27,7 @@ from continuum.fe.output import render, state_arrays, to_meshio
 EFFECTS = {
     "plasticity": {
         "yield_strength": Key(float, doc="yield strength Y in the convention of `rule`", check=positive),
-        "rule": Key(str, "longitudinal_2d", "yield invariant (spam.solids.plasticity)", choices=tuple(RULES)),
+        "rule": Key(str, "longitudinal_2d", "yield invariant (spam.core.solids.plasticity)", choices=tuple(RULES)),
     },
     "jaumann": {},
     "failure": {
@@ -274,8 +274,8 @@ def run(scene, out_dir=None, progress=True) -> Result:
 
 def _perforated(body) -> bool:
     """The disc has left the plate: wholly beyond the plate's far surface (moved with the body's centre of mass)
-    and still moving away (`spam.projectile.perforated`, shared with the particle methods)."""
-    from spam.projectile import perforated
+    and still moving away (`spam.core.perforation.perforated`, shared with the particle methods)."""
+    from spam.core.perforation import perforated
 
     ball = body.projectile
     direction = 1.0 if ball.velocity[1] > 0 else -1.0

@@ -6,14 +6,14 @@ import pytest
 
 from continuum.fe import eos as fe_eos
 from spam import eos
-from spam.loads import taper_half_width
-from spam.projectile import perforated
-from spam.result import SimulationError
-from spam.scene import load_scene, solver_module
-from spam.solids.plasticity import RULES
-from spam.solids.stress import yield_and_fail
+from spam.core.loads import taper_half_width
+from spam.core.perforation import perforated
+from spam.core.result import SimulationError
+from spam.core.scene import load_scene, solver_module
+from spam.core.solids.plasticity import RULES
+from spam.core.solids.stress import yield_and_fail
 from spam.solver import initial_state
-from spam.result.provenance import REPO
+from spam.core.result.provenance import REPO
 
 SCENES = REPO / "data" / "scenes"
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from spam import md
-from spam.scene import load_scene
+from spam.core.scene import load_scene
 from tests.spam.scenes import to_toml
 
 

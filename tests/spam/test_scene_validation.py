@@ -2,7 +2,7 @@
 
 import pytest
 
-from spam.scene import SceneError, load_scene
+from spam.core.scene import SceneError, load_scene
 from tests.conftest import SCENES
 from tests.spam.scenes import fluid, scene_from
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from spam import solver
-from spam.solids.plasticity import SHEAR, yield_ratio
+from spam.core.solids.plasticity import SHEAR, yield_ratio
 from tests.spam.scenes import to_toml
 
 ELASTIC = {
@@ -22,7 +22,7 @@ ELASTIC = {
 
 
 def _scene(tmp_path, patch=None, **sections):
-    from spam.scene import load_scene
+    from spam.core.scene import load_scene
 
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in ELASTIC.items()}
     for key, value in sections.items():

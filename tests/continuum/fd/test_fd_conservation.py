@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from continuum.fd import solver
-from spam.scene import load_scene
+from spam.core.scene import load_scene
 
 SCENES = Path(__file__).resolve().parents[3] / "data" / "scenes"
 

@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from continuum.fd import oned
-from spam.scene import SceneError, validate
-from spam.scene.load import Scene, apply_overrides
+from spam.core.scene import SceneError, validate
+from spam.core.scene.load import Scene, apply_overrides
 
 SCENES = Path(__file__).resolve().parents[3] / "data" / "scenes"
 

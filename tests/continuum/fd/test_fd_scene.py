@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from spam.scene import SceneError, load_scene
+from spam.core.scene import SceneError, load_scene
 
 SCENE = Path(__file__).resolve().parents[3] / "data" / "scenes" / "book-2.12-rayleigh-benard-periodic.toml"
 

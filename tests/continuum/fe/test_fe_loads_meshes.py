@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from continuum.fe import forces
-from spam.loads import BodyForceWindows, taper_half_width
+from spam.core.loads import BodyForceWindows, taper_half_width
 from continuum.fe.mesh import discretise, from_file, rectangle
 from continuum.fe.model import Body, Material
 

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from spam.solids import (LONGITUDINAL_2D, SHEAR, VON_MISES_PLANE_STRAIN, jaumann_rate, radial_return,
+from spam.core.solids import (LONGITUDINAL_2D, SHEAR, VON_MISES_PLANE_STRAIN, jaumann_rate, radial_return,
                          rotate_stress, yield_ratio)
 
-REF = json.loads((Path(__file__).resolve().parents[2] / "data/reference/book-9.fe-solids.json").read_text())
+REF = json.loads((Path(__file__).resolve().parents[3] / "data/reference/book-9.fe-solids.json").read_text())
 Y = REF["yield_strength"]["value"]
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time as _time
 from typing import Callable
 
-from spam.result.result import Result, SimulationError
+from spam.core.result.result import Result, SimulationError
 
 
 def run_steps(

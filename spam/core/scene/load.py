@@ -8,7 +8,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from spam.scene.schema import SceneError, Section, validate
+from spam.core.scene.schema import SceneError, Section, validate
 
 #: solver name -> module that provides SCHEMA, check(scene) and run(scene, out_dir, progress)
 SOLVERS = {

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spam.scene.schema import Key, positive
+from spam.core.scene.schema import Key, positive
 
 #: the scene keys of the body-force windows (FE effect and particle effect alike)
 WINDOWS_SCHEMA = {

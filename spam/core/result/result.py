@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spam.result.provenance import provenance
+from spam.core.result.provenance import provenance
 
 
 class SimulationError(RuntimeError):

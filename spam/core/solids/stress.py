@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from spam.solids.plasticity import radial_return
+from spam.core.solids.plasticity import radial_return
 
 
 @numba.njit(cache=True, parallel=True)

@@ -1,7 +1,7 @@
 """Solid-mechanics rules shared by the particle (SPAM) and finite-element solvers: yield and stress rotation."""
 
-from spam.solids.jaumann import jaumann_rate, rotate_stress
-from spam.solids.plasticity import (
+from spam.core.solids.jaumann import jaumann_rate, rotate_stress
+from spam.core.solids.plasticity import (
     LONGITUDINAL_2D, SHEAR, VON_MISES_PLANE_STRAIN, RULES, radial_return, yield_ratio,
 )
 
