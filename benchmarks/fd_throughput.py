@@ -16,7 +16,7 @@ import numba
 from continuum.fd import solver
 from continuum.fd.convergence import prolong
 from continuum.fd.rk4 import rk4_step
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 
 SCENE = Path(__file__).resolve().parents[1] / "data" / "scenes" / "book-2.12-rayleigh-benard-periodic.toml"
 

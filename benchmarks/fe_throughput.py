@@ -9,8 +9,8 @@ import time
 
 import numba
 
-from spam.core.result.provenance import REPO
-from spam.core.scene import load_scene
+from spam.core.paths import SCENES
+from comparisons.solvers import load_scene
 
 CASES = {
     "tension": ("book-9.2-fe-tension.toml", [(48, 12), (96, 24)]),
@@ -21,7 +21,7 @@ CASES = {
 def _measure(scene_file, nx, ny, t_end, threads):
     from continuum.fe.solver import build_body
 
-    scene = load_scene(REPO / "data" / "scenes" / scene_file, [f"resolution.nx={nx}", f"resolution.ny={ny}"])
+    scene = load_scene(SCENES / scene_file, [f"resolution.nx={nx}", f"resolution.ny={ny}"])
     numba.set_num_threads(threads)
     body = build_body(scene)
     body.advance()  # compile outside the timing
@@ -36,7 +36,7 @@ def run(args) -> list[dict]:
     rows = []
     threads = sorted({t for t in (args.threads or [1]) if t <= numba.config.NUMBA_NUM_THREADS})
     for name, (scene_file, meshes) in CASES.items():
-        scene = load_scene(REPO / "data" / "scenes" / scene_file)
+        scene = load_scene(SCENES / scene_file)
         meshes = meshes[:1] if args.quick else meshes
         t_end = scene.time.t_end * (0.01 if args.quick else 0.1)
         for nx, ny in meshes:

@@ -12,8 +12,8 @@ import numba
 
 from spam_throughput import _threads, best_time
 from spam.integrators import INTEGRATORS
-from spam.core.result.provenance import REPO
-from spam.core.scene import load_scene, solver_module
+from spam.core.paths import SCENES
+from comparisons.solvers import load_scene, solver_module
 
 #: case -> (scene file, overrides)
 CASES = {
@@ -32,7 +32,7 @@ def _measure(scene_file, overrides, steps, repeats, threads):
     """(N, mean neighbours, right-hand sides per second: best of `repeats` runs of `steps` RK4 steps, time to the
     scene's t_end) for one case."""
     numba.set_num_threads(threads)
-    scene = load_scene(REPO / "data" / "scenes" / scene_file, overrides)
+    scene = load_scene(SCENES / scene_file, overrides)
     y, model, rates = solver_module(scene.solver).initial_state(scene)
     step, dt = INTEGRATORS[scene.time.integrator], scene.time.dt
     state = {"y": y, "t": 0.0}

@@ -72,7 +72,7 @@ CONDUCTION = "[effects.heat_conduction]\nD_T = 1.0\n"
 
 def scene(n_side: int, conduction: bool = False):
     """The benchmark scene for an n_side x n_side lattice, validated like any scene file."""
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     text = SCENE.format(n=n_side, displacement=DISPLACEMENT, h=H, dt=DT) + (CONDUCTION if conduction else "")
     with tempfile.TemporaryDirectory() as tmp:

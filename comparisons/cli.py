@@ -19,7 +19,7 @@ def _threads(n):
 
 def cmd_run(args) -> int:
     from comparisons.report import markdown_table
-    from spam.core.scene import load_scene, solver_module
+    from comparisons.solvers import load_scene, solver_module
 
     scene = load_scene(args.scene, args.set or [])
     _threads(args.threads)
@@ -37,7 +37,8 @@ def cmd_run(args) -> int:
 
 
 def cmd_scene(args) -> int:
-    from spam.core.scene import document, load_scene, solver_module
+    from comparisons.solvers import load_scene, solver_module
+    from spam.core.scene import document
 
     if args.keys:
         for line in document(solver_module(args.keys).SCHEMA):
@@ -51,7 +52,7 @@ def cmd_scene(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from spam.core.result.provenance import REPO
+    from spam.core.paths import REPO
 
     sys.path.insert(0, str(REPO / "benchmarks"))
     import throughput

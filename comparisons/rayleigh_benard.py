@@ -52,7 +52,7 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
                t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None):
     """The book 5.10 scene scaled to N particles (book scaling, see the module docstring); `T_floor` bounds the
     image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images)."""
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     if walls not in WALLS:
         raise ValueError(f"walls = {walls!r}: expected one of {', '.join(WALLS)}")
@@ -134,7 +134,7 @@ def converged_reference(sides: str) -> dict:
 def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = None, progress: bool = True):
     """Run (or load from `cache`) the grid solver from the book's initial rolls to its steady state."""
     from continuum.fd import solver
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     ny = nx // 2
     scene = load_scene(SCENES / f"book-5.10-grid-{sides}.toml", [f"resolution.nx={nx}", f"resolution.ny={ny}"])

@@ -61,7 +61,7 @@ def load_overrides(problem: str, t_load: float, speed: float, t_end: float) -> l
 
 
 def fe_scene(problem: str, element: float, shared: list[str]):
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     p = PROBLEMS[problem]
     nx, ny = int(round(p.length / element)), int(round(p.width / element))
@@ -73,7 +73,7 @@ def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[
                extra=()):
     """The particle scene at spacing dx: unit density (mass dx^2), h = h_dx dx, dt = dt_dx dx; the ball's contact
     range is one spacing and its energy scale 100 per unit mass (book 9.11) times the particle mass."""
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     p = PROBLEMS[problem]
     nx, ny = int(round(p.length / dx)), int(round(p.width / dx))

@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from spam.core.result.provenance import REPO
-
-SCENE = REPO / "data" / "scenes" / "book-8.3-tensile-instability.toml"
+SCENE = "book-8.3-tensile-instability"
 
 #: remedy -> scene overrides (the core as in book 9.5: 100 (1 - r^2/0.8^2)^4; the others at their defaults)
 REMEDIES = {
@@ -43,7 +41,7 @@ def run(remedy: str = "none", seed: float = 1.6e-5, overrides=(), progress=False
 
     if remedy not in REMEDIES:
         raise ValueError(f"remedy = {remedy!r}: expected one of {', '.join(REMEDIES)}")
-    scene = load_scene(SCENE, [*REMEDIES[remedy], f"initial.kick=[0, {seed}, 0.0]", *overrides])
+    scene = load_scene(SCENE, [*REMEDIES[remedy], f"initial.kick=[0, {seed}, 0.0]", *overrides], solver=solver)
     result = solver.run(scene, progress=progress)
     t, ke = np.asarray(result.series["time"]), np.asarray(result.series["kinetic"])
     return {"remedy": remedy, "seed": seed, "time": t, "kinetic": ke, "growth_rate": growth_rate(t, ke),

@@ -55,7 +55,7 @@ def sweep(scene_path, levels=((40, 20), (80, 40), (160, 80), (320, 160)), overri
     rows = []
     previous = None
     for nx, ny in levels:
-        scene = load_scene(scene_path, [*overrides, f"resolution.nx={nx}", f"resolution.ny={ny}"])
+        scene = load_scene(scene_path, [*overrides, f"resolution.nx={nx}", f"resolution.ny={ny}"], solver=solver)
         model, _, _ = solver.build(scene)
         start = None if previous is None else prolong(previous[0], previous[1], model)
         result = solver.run(scene, out_dir=None if out_dir is None else f"{out_dir}/{nx}x{ny}", progress=progress,
@@ -119,14 +119,12 @@ def main(argv=None) -> int:
     ap.add_argument("--out", required=True)
     args = ap.parse_args(argv)
     levels = [tuple(int(n) for n in lv.split("x")) for lv in args.levels.split(",")]
-    root = Path(__file__).resolve().parents[2]
     out = Path(args.out)
     data = json.loads(out.read_text()) if out.is_file() else {
         "source": "ours: continuum.fd (book 2.12 scheme), the scene's box refined; time.safety = 1.0", "cases": {}}
     command = "python -m continuum.fd.convergence " + " ".join(sys.argv[1:] if argv is None else argv)
     for case in args.cases:
-        rows = sweep(root / "data" / "scenes" / CASES[case], levels,
-                     overrides=["time.safety=1.0"])
+        rows = sweep(CASES[case], levels, overrides=["time.safety=1.0"])
         data["cases"][case] = converged_entry(rows, command)
         out.write_text(json.dumps(data, indent=1))
         print(json.dumps({case: {q: data["cases"][case][q] for q in QUANTITIES}}, indent=1), flush=True)

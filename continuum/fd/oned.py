@@ -1,8 +1,7 @@
 """Scene -> result for the 1D examples of chapter 2: periodic heat conduction (2.10) and Lagrangian sound (2.11).
 
-Solver name "fd1d" (see the report: `SOLVERS` in spam/core/scene/load.py needs `"fd1d": "continuum.fd.oned"`). A scene with
-[effects.heat_conduction] and eos = "rigid" is the heat problem; eos = "rho_squared_half" (P = rho^2/2) is sound,
-optionally with [effects.artificial_viscosity].
+Solver name "fd1d" (registered in `comparisons.solvers`). A scene with [effects.heat_conduction] and eos = "rigid"
+is the heat problem; eos = "rho_squared_half" (P = rho^2/2) is sound, optionally with [effects.artificial_viscosity].
 """
 
 from __future__ import annotations

@@ -87,7 +87,7 @@ def test_the_finest_fe_mesh_is_the_reference():
 
 
 def test_fragments_are_counted():
-    from comparisons.solid_figures import pieces
+    from comparisons.figures.solids import pieces
 
     block = np.array([(i, j) for i in range(10) for j in range(5)], dtype=float)
     assert pieces(block) == 1

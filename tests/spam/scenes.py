@@ -3,7 +3,7 @@
 import tempfile
 from pathlib import Path
 
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 
 
 def _toml_value(v):

@@ -10,7 +10,7 @@ import pytest
 from spam import md, solver
 from spam.kernels import Kernel
 from spam.profiles import density_profile
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 from tests.conftest import SCENES
 
 

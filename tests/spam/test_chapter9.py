@@ -9,13 +9,12 @@ from spam import eos
 from spam.core.loads import taper_half_width
 from spam.core.perforation import perforated
 from spam.core.result import SimulationError
-from spam.core.scene import load_scene, solver_module
+from comparisons.solvers import load_scene, solver_module
 from spam.core.solids.plasticity import RULES
 from spam.core.solids.stress import yield_and_fail
 from spam.solver import initial_state
-from spam.core.result.provenance import REPO
+from spam.core.paths import SCENES
 
-SCENES = REPO / "data" / "scenes"
 
 
 def _scene(name, *overrides):
@@ -153,7 +152,7 @@ def test_figure_outcomes():
     """Perforation (beyond the far surface, or coasting out of contact through the hole), bounce, embedded."""
     from types import SimpleNamespace
 
-    from comparisons.solid_figures import outcome
+    from comparisons.figures.solids import outcome
 
     scene = _scene("book-9.11-md-penetration.toml")
     t = list(np.linspace(0.0, 10.0, 20))

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from spam import md
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 from tests.spam.scenes import to_toml
 
 

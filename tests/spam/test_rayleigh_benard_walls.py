@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from spam import solver
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 from tests.conftest import SCENES
 
 G = 0.02

@@ -2,7 +2,8 @@
 
 import pytest
 
-from spam.core.scene import SceneError, load_scene
+from comparisons.solvers import load_scene
+from spam.core.scene import SceneError
 from tests.conftest import SCENES
 from tests.spam.scenes import fluid, scene_from
 

@@ -22,7 +22,7 @@ ELASTIC = {
 
 
 def _scene(tmp_path, patch=None, **sections):
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in ELASTIC.items()}
     for key, value in sections.items():

@@ -8,9 +8,8 @@ import platform
 import subprocess
 from functools import lru_cache
 from importlib import metadata
-from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[3]
+from spam.core.paths import REPO
 
 
 @lru_cache(maxsize=1)

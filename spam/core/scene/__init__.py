@@ -1,9 +1,9 @@
-"""Scenes: the one description of a problem, validated once at the edge (TOML in, typed `Section`s out)."""
+"""Scenes: the one description of a problem, validated once at the edge (TOML or a dict in, typed `Section`s out)."""
 
 from spam.core.scene.schema import REQUIRED, Key, SceneError, Section, Table, document, scene_meta, validate
-from spam.core.scene.load import Scene, load_scene, parse_override, solver_module
+from spam.core.scene.load import Draft, Scene, load_scene, parse_override, read_scene
 
 __all__ = [
     "REQUIRED", "Key", "SceneError", "Section", "Table", "document", "scene_meta", "validate",
-    "Scene", "load_scene", "parse_override", "solver_module",
+    "Draft", "Scene", "load_scene", "parse_override", "read_scene",
 ]

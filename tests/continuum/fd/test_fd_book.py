@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from continuum.fd import solver
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 
 DATA = Path(__file__).resolve().parents[3] / "data"
 BOOK = json.loads((DATA / "reference" / "book-2.12.json").read_text())["rayleigh_benard"]

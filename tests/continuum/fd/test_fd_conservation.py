@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from continuum.fd import solver
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 
 SCENES = Path(__file__).resolve().parents[3] / "data" / "scenes"
 

@@ -1,24 +1,14 @@
 """The 1D scenes of book 2.10 and 2.11 run through the fd1d solver module (validated like any scene)."""
 
-import tomllib
-from pathlib import Path
-
 import pytest
 
 from continuum.fd import oned
-from spam.core.scene import SceneError, validate
-from spam.core.scene.load import Scene, apply_overrides
-
-SCENES = Path(__file__).resolve().parents[3] / "data" / "scenes"
+from spam.core.scene import SceneError, load_scene
 
 
 def _scene(name, *overrides):
-    """Load through oned.SCHEMA directly (the loader's SOLVERS table does not list fd1d yet)."""
-    path = SCENES / f"{name}.toml"
-    raw = apply_overrides(tomllib.loads(path.read_text()), overrides)
-    scene = Scene("fd1d", validate(raw, oned.SCHEMA), str(path), path.read_text(), tuple(overrides), raw)
-    oned.check(scene)
-    return scene
+    """A 1D scene validated by the fd1d solver module."""
+    return load_scene(name, overrides, solver=oned)
 
 
 def test_heat_scene_stable_at_0_6_unstable_at_0_7():

@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from spam.core.scene import SceneError, load_scene
+from comparisons.solvers import load_scene
+from spam.core.scene import SceneError
 
 SCENE = Path(__file__).resolve().parents[3] / "data" / "scenes" / "book-2.12-rayleigh-benard-periodic.toml"
 

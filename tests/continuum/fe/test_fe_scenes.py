@@ -9,7 +9,7 @@ import pytest
 from continuum.fe import solver
 from continuum.fe.mesh import discretise, rectangle
 from continuum.fe.model import Body, Material
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 
 SCENES = Path(__file__).resolve().parents[3] / "data" / "scenes"
 TENSION = SCENES / "book-9.2-fe-tension.toml"

@@ -8,7 +8,7 @@ import pytest
 from continuum.fd import solver
 from continuum.fv import heat2d
 from continuum.fv.steady_temperature import compare
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
 
 SCENE = Path(__file__).resolve().parents[3] / "data" / "scenes" / "book-2.12-rayleigh-benard-periodic.toml"
 D = 0.4

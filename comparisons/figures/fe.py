@@ -10,11 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.report import book_entry, write_csv
-from spam.core.result.provenance import REPO
-from spam.core.scene import load_scene
+from comparisons.solvers import load_scene
+from spam.core.paths import REFERENCE, SCENES
 
-SCENES = REPO / "data" / "scenes"
-REFERENCE = json.loads((REPO / "data" / "reference" / "book-9.fe-solids.json").read_text())
+BOOK = json.loads((REFERENCE / "book-9.fe-solids.json").read_text())
 
 
 def _run(scene_name: str, out_dir: Path, overrides: list[str]):
@@ -63,7 +62,7 @@ def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
                                       "eroded_mass", "plastic_strain_max", "energy_error")}
     rows = [dict(zip(s, values)) for values in zip(*s.values())]
     write_csv(out_dir / "fig9.1_stress_strain.csv", rows)
-    Y = REFERENCE["yield_strength"]["value"]
+    Y = BOOK["yield_strength"]["value"]
     _plot(out_dir / "fig9.1_stress_strain.png",
           [(s["strain"], s["centre_stress"], "centre section mean sigma_xx"),
            (s["strain"], s["engineering_stress"], "end force / initial centre width")],
@@ -72,16 +71,16 @@ def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
           "overall strain dL/L", "width at x = 0", "Fig. 9.1 neck width")
     _copy_renders(result, out_dir, "fig9.1_plastic_strain")
     onset = float(s["strain"][np.argmax(s["plastic_strain_max"] > 1e-4)])
-    elastic = s["strain"] < 0.5 * REFERENCE["yield_onset_strain"]["value"]
+    elastic = s["strain"] < 0.5 * BOOK["yield_onset_strain"]["value"]
     slope = float(np.polyfit(s["strain"][elastic], s["engineering_stress"][elastic], 1)[0])
     plateau = (s["strain"] > 0.015) & (s["strain"] < 0.03)
     flow = float(np.mean(s["engineering_stress"][plateau]))
     voided = s["eroded_mass"] > 0
     void_strain = float(s["strain"][np.argmax(voided)]) if voided.any() else math.nan
     return [
-        book_entry("yield onset strain", REFERENCE["yield_onset_strain"]["value"], onset,
+        book_entry("yield onset strain", BOOK["yield_onset_strain"]["value"], onset,
                    "first plastic element (centre of the taper)"),
-        book_entry("small-strain slope", REFERENCE["young_modulus_3d"]["value"], slope,
+        book_entry("small-strain slope", BOOK["young_modulus_3d"]["value"], slope,
                    "plane-strain uniaxial slope is 4 eta (lambda+eta)/(lambda+2 eta) = 8/3; the book's 2.5 is E_3D"),
         book_entry("flow stress (engineering, strain 0.015-0.03)", Y, flow),
         book_entry("strain at first void (erosion)", math.nan, void_strain,
@@ -89,7 +88,7 @@ def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
         book_entry("first void: distance from the bar centre", 0.0,
                    math.hypot(result.final.get("first_void_x", math.nan), result.final.get("first_void_y", math.nan)),
                    "book: near the centre"),
-        book_entry("final overall strain", REFERENCE["tension_final_strain"]["value"], float(s["strain"][-1])),
+        book_entry("final overall strain", BOOK["tension_final_strain"]["value"], float(s["strain"][-1])),
         book_entry("energy balance error (relative)", math.nan, result.final["energy_error_relative"]),
     ]
 
@@ -118,7 +117,7 @@ def perforation_threshold(out_dir: Path, quick: bool, low=0.25, high=0.5, tolera
 def figure_9_7(out_dir: Path, quick: bool) -> list[dict]:
     """Rigid ball on a plate at speeds 0.25 (dent) and 0.5 (perforation): velocity history, residual velocity,
     deflection, eroded mass; failure plastic strain 1.0 (and 2.0 at 0.5); perforation threshold by bisection."""
-    ref = REFERENCE["ball_speeds"]
+    ref = BOOK["ball_speeds"]
     runs = {
         "v0.25_eps1": penetration(out_dir / "v0.25_eps1", ref["dent"], quick),
         "v0.50_eps1": penetration(out_dir / "v0.50_eps1", ref["perforation"], quick),

@@ -8,12 +8,10 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.report import book_entry, write_csv
+from comparisons.solvers import load_scene
 from continuum.fd import solver
 from continuum.fd.plots import plot_fields, plot_history
-from spam.core.scene import load_scene
-
-DATA = Path(__file__).resolve().parents[2] / "data"
-SCENES = DATA / "scenes"
+from spam.core.paths import REFERENCE, SCENES
 NAN = float("nan")
 
 #: Fig. 2.10 cases: (scene stem, label, book KE key in data/reference/book-2.12.json)
@@ -33,11 +31,11 @@ NOTE_2_10 = (
 
 
 def _reference() -> dict:
-    return json.loads((DATA / "reference" / "book-2.12.json").read_text())
+    return json.loads((REFERENCE / "book-2.12.json").read_text())
 
 
 def _converged() -> dict:
-    path = DATA / "reference" / "book-2.12-fd-converged.json"
+    path = REFERENCE / "book-2.12-fd-converged.json"
     return json.loads(path.read_text()) if path.is_file() else {}
 
 

@@ -15,13 +15,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from comparisons.report import book_entry, write_csv  # noqa: E402
+from comparisons.solvers import load_scene  # noqa: E402
 from spam import md, solver  # noqa: E402
+from spam.core.paths import SCENES  # noqa: E402
 from spam.kernels import Kernel  # noqa: E402
 from spam.profiles import density_profile  # noqa: E402
-from spam.core.result.provenance import REPO  # noqa: E402
-from spam.core.scene import load_scene  # noqa: E402
-
-SCENES = REPO / "data" / "scenes"
 
 
 def _run(name, overrides, out: Path, module=solver):

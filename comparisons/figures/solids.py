@@ -18,16 +18,14 @@ import numpy as np  # noqa: E402
 
 from comparisons.report import book_entry, write_csv  # noqa: E402
 from comparisons.solids import ball_through, neck_position  # noqa: E402
-from spam.core.result.provenance import REPO  # noqa: E402
-
-SCENES = REPO / "data" / "scenes"
+from spam.core.paths import SCENES  # noqa: E402
 #: tension load time of the figures: the book's 20 000 costs hours here (see README), 2000 is still quasi-static
 #: (about 25 sound crossings of the bar); --quick uses 300
 T_LOAD, T_LOAD_QUICK = 2000.0, 300.0
 
 
 def _run(scene_file: str, out: Path, overrides):
-    from spam.core.scene import load_scene, solver_module
+    from comparisons.solvers import load_scene, solver_module
 
     scene = load_scene(SCENES / scene_file, overrides)
     return scene, solver_module(scene.solver).run(scene, out_dir=out, progress=True)
@@ -77,7 +75,7 @@ def figure_9_3(out: Path, quick: bool) -> list[dict]:
     """Standard MD tension (book 9.3-9.4): a phi_{4,8} crystal pulled by the windows slips and breaks near
     t = 618 at total loads of about +-130 (sigma_xx ~ 6, eps_xx ~ 0.10), then lies in four pieces. --quick loads
     four times faster to the same final load."""
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     scale = 4.0 if quick else 1.0
     base = load_scene(SCENES / "book-9.3-md-tension.toml")
@@ -114,7 +112,7 @@ def figure_9_3(out: Path, quick: bool) -> list[dict]:
 
 
 def _tension(out: Path, quick: bool, scene_file: str, name: str, book_text: str) -> list[dict]:
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     t_load = T_LOAD_QUICK if quick else T_LOAD
     t_end = 1.25 * t_load
@@ -186,7 +184,7 @@ def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float
                  labels=None) -> tuple[list, list]:
     """One run per speed; the panel at 4 plate thicknesses / speed after first contact (book 9.11), the outcome at
     twice that time (the ball has then left, or stays); (panels, rows)."""
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     dt = load_scene(SCENES / scene_file).time.dt
     panels, rows = [], []
@@ -246,7 +244,7 @@ def figure_9_9(out: Path, quick: bool) -> list[dict]:
 def figure_9_10(out: Path, quick: bool) -> list[dict]:
     """SPAM penetration (book 9.13) at speed 1, and the sensitivity to the unstated Y and sigma_tensile: each halved
     and doubled about the scene's Y = 0.01 B, sigma_t = 0.05 B."""
-    from spam.core.scene import load_scene
+    from comparisons.solvers import load_scene
 
     base = load_scene(SCENES / "book-9.13-spam-penetration.toml")
     Y, st = base.effects.plasticity.yield_stress, base.effects.tensile_failure.stress

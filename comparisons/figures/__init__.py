@@ -1,0 +1,43 @@
+"""Registry of the book's figures that `spamcv reproduce` can make.
+
+Each entry names a function `make(out_dir: Path, quick: bool) -> list[dict]` that writes PNGs and the CSV
+behind each into out_dir and returns the book comparisons as `report.book_entry` dicts.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+#: figure name -> ("module:function", one-line description); add a line per figure
+FIGURES: dict[str, tuple[str, str]] = {
+    "fig1.7": ("comparisons.figures.particles:figure_1_7", "energy of the 16-particle molecular dynamics, RK4 (book 1.9)"),
+    "fig3.7": ("comparisons.figures.particles:figure_3_7", "adiabatic atmosphere density profiles, SPAM = MD (book 3.14)"),
+    "fig3.8": ("comparisons.figures.particles:figure_3_8", "isothermal atmosphere density profile (book 3.15)"),
+    "fig5.9": ("comparisons.figures.particles:figure_5_9", "shear stress and energy of the sheared Lucy fluid (book 5.9)"),
+    "fig8.3": ("comparisons.figures.particles:figure_8_3", "tensile instability of a stretched lattice and its remedies (book 8.3)"),
+    "fig9.1": ("comparisons.figures.fe:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
+    "fig9.7": ("comparisons.figures.fe:figure_9_7", "FE penetration of a plate by a rigid ball (book 9.10)"),
+    "fig9.3": ("comparisons.figures.solids:figure_9_3", "standard MD tension of a phi_{4,8} crystal: brittle break (book 9.3)"),
+    "fig9.5": ("comparisons.figures.solids:figure_9_5", "SPAM-like MD tension of the tapered bar: one neck (book 9.6)"),
+    "fig9.6": ("comparisons.figures.solids:figure_9_6", "SPAM elastic-plastic tension: necking and separation (book 9.7)"),
+    "fig9.8": ("comparisons.figures.solids:figure_9_8", "MD penetration at ball speeds 1, 2, 4, 8 (book 9.11)"),
+    "fig9.9": ("comparisons.figures.solids:figure_9_9", "SPAM-like MD penetration at four speeds (book 9.12)"),
+    "fig9.10": ("comparisons.figures.solids:figure_9_10",
+                "SPAM penetration and its sensitivity to Y and sigma_tensile (book 9.13)"),
+    "fig2.10": ("comparisons.figures.grid:figure_2_10", "Rayleigh-Benard grid solution, periodic and rigid sides (book 2.12)"),
+    "fig5.10": ("comparisons.figures.rayleigh_benard:figure_5_10",
+                "SPAM Rayleigh-Benard particles and velocities, static and dynamic mirrors (book 5.10)"),
+    "fig5.11": ("comparisons.figures.rayleigh_benard:figure_5_11",
+                "boundary constructions: fixed particles, static and dynamic mirrors (book 5.10)"),
+    "fig5.12": ("comparisons.figures.rayleigh_benard:figure_5_12",
+                "kinetic-energy histories of the grid and the two mirror treatments (book 5.10)"),
+    "fig6.1": ("comparisons.figures.grid:figure_6_1", "coexisting two-roll and four-roll Rayleigh-Benard states (book 6.2)"),
+}
+
+
+def figure_function(name: str):
+    if name not in FIGURES:
+        known = ", ".join(sorted(FIGURES)) or "(none yet)"
+        raise KeyError(f"unknown figure {name!r}; known figures: {known}")
+    module, func = FIGURES[name][0].split(":")
+    return getattr(importlib.import_module(module), func)
