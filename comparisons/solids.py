@@ -27,10 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.convergence import observed_order, verdict
+from comparisons.solvers import load_scene
 from spam.core.perforation import perforated as went_through
-from spam.core.result.provenance import REPO
-
-SCENES = REPO / "data" / "scenes"
+from spam.core.scene import parse_override
 
 
 @dataclass(frozen=True)
@@ -53,38 +52,34 @@ PROBLEMS = {
 
 # ---- scenes -------------------------------------------------------------------------------------------
 
-def load_overrides(problem: str, t_load: float, speed: float, t_end: float) -> list[str]:
+def shared_load(problem: str, t_load: float, speed: float, t_end: float) -> dict:
     """The shared load: window time t_load (tension) or ball speed (penetration), and the end time."""
     if problem == "tension":
-        return [f"effects.body_force_windows.t_max={t_load}", f"time.t_end={t_end}"]
-    return [f"projectile.velocity=[0.0, {-speed}]", f"time.t_end={t_end}"]
+        return {"effects.body_force_windows.t_max": t_load, "time.t_end": t_end}
+    return {"projectile.velocity": [0.0, -speed], "time.t_end": t_end}
 
 
-def fe_scene(problem: str, element: float, shared: list[str]):
-    from comparisons.solvers import load_scene
-
+def fe_scene(problem: str, element: float, shared: dict):
     p = PROBLEMS[problem]
-    nx, ny = int(round(p.length / element)), int(round(p.width / element))
-    return load_scene(SCENES / p.fe, shared + ["output.render=false", f"resolution.nx={nx}", f"resolution.ny={ny}",
-                                                        "output.observations=400", "output.snapshots=20"])
+    return load_scene(p.fe).replace(shared, **{
+        "output.render": False, "resolution.nx": int(round(p.length / element)),
+        "resolution.ny": int(round(p.width / element)), "output.observations": 400, "output.snapshots": 20})
 
 
-def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], samples: int = 100,
-               extra=()):
+def spam_scene(problem: str, dx: float, h_dx: float, dt_dx: float, shared: dict, samples: int = 100, extra=()):
     """The particle scene at spacing dx: unit density (mass dx^2), h = h_dx dx, dt = dt_dx dx; the ball's contact
-    range is one spacing and its energy scale 100 per unit mass (book 9.11) times the particle mass."""
-    from comparisons.solvers import load_scene
-
+    range is one spacing and its energy scale 100 per unit mass (book 9.11) times the particle mass. `extra`:
+    'key=value' overrides from the command line, applied last."""
     p = PROBLEMS[problem]
-    nx, ny = int(round(p.length / dx)), int(round(p.width / dx))
-    base = load_scene(SCENES / p.spam, shared)
+    dx, h_dx, dt_dx = float(dx), float(h_dx), float(dt_dx)
+    base = load_scene(p.spam).replace(shared)
     steps = int(round(base.time.t_end / (dt_dx * dx)))
-    overrides = shared + [f"initial.counts=[{nx}, {ny}]", f"initial.spacing={dx}", f"material.mass={dx * dx}",
-                          f"resolution.h={h_dx * dx}", f"time.dt={dt_dx * dx}",
-                          f"output.every={max(1, steps // 400)}", f"output.snapshots={max(1, steps // samples)}"]
+    changes = {"initial.counts": [int(round(p.length / dx)), int(round(p.width / dx))], "initial.spacing": dx,
+               "material.mass": dx * dx, "resolution.h": h_dx * dx, "time.dt": dt_dx * dx,
+               "output.every": max(1, steps // 400), "output.snapshots": max(1, steps // samples)}
     if problem == "penetration":
-        overrides += [f"projectile.sigma={dx}", f"projectile.epsilon={100.0 * dx * dx}"]
-    return load_scene(SCENES / p.spam, overrides + list(extra))
+        changes.update({"projectile.sigma": dx, "projectile.epsilon": 100.0 * dx * dx})
+    return base.replace(changes, **{".".join(keys): value for keys, value in map(parse_override, extra)})
 
 
 # ---- measurements shared by both methods ----------------------------------------------------------
@@ -152,7 +147,7 @@ def _monotone(strain, stress):
 
 # ---- one run of each method ---------------------------------------------------------------------
 
-def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=True) -> dict:
+def run_fe(problem: str, element: float, shared: dict, out: Path, progress=True) -> dict:
     from continuum.fe import solver as fe
 
     scene = fe_scene(problem, element, shared)
@@ -173,7 +168,7 @@ def run_fe(problem: str, element: float, shared: list[str], out: Path, progress=
     return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
 
 
-def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: list[str], out: Path, progress=True,
+def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: dict, out: Path, progress=True,
              extra=()) -> dict:
     from spam import solver
     from spam.core.result import SimulationError
@@ -273,7 +268,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     out.mkdir(parents=True, exist_ok=True)
     if t_end is None:
         t_end = 1.2 * t_load if problem == "tension" else 160.0
-    shared = load_overrides(problem, t_load, speed, t_end)
+    shared = shared_load(problem, t_load, speed, t_end)
     fe_elements = tuple(np.atleast_1d(fe_element or (1.0 if problem == "tension" else 0.5)).astype(float))
     rows, curves = [], {}
     report = {"problem": problem, "shared": shared, "h_dx": list(h_dxs), "dt_dx": dt_dx, "spam_set": list(spam_set),
@@ -347,13 +342,13 @@ def perforation_threshold(perforates, low=0.25, high=1.0, tolerance=0.05):
 def thresholds(dxs, h_dx, dt_dx, fe_element, t_end, out: Path, echo=print) -> list[dict]:
     """The perforation threshold speed of the FE run and of SPAM at each spacing."""
     def fe_perforates(v):
-        shared = load_overrides("penetration", 0.0, v, t_end)
+        shared = shared_load("penetration", 0.0, v, t_end)
         return run_fe("penetration", fe_element, shared, out / f"fe-v{v:.4f}", False)["row"]["perforated"]
 
     rows = [{"method": "fe", "dx": fe_element, **perforation_threshold(fe_perforates)}]
     for dx in dxs:
         def spam_perforates(v, dx=dx):
-            shared = load_overrides("penetration", 0.0, v, t_end)
+            shared = shared_load("penetration", 0.0, v, t_end)
             return run_spam("penetration", dx, h_dx, dt_dx, shared, out / f"spam-dx{dx:g}-v{v:.4f}",
                             False)["row"]["perforated"]
         rows.append({"method": "spam", "dx": dx, **perforation_threshold(spam_perforates)})

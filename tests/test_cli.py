@@ -40,16 +40,47 @@ def test_invalid_scene_exits_2_with_the_key(tmp_path, capsys):
     assert "time.dt" in err and "-1" in err and "> 0" in err
 
 
+UNSTABLE = """
+[scene]
+name = "test-unstable"
+solver = "spam"
+[domain]
+dimension = 2
+lower = [0.0, 0.0]
+upper = [10.0, 10.0]
+[boundaries]
+x = "periodic"
+y = "periodic"
+[material]
+eos = "ideal_gas"
+[initial]
+lattice = "square"
+counts = [10, 10]
+spacing = 1.0
+displacement = 0.1
+velocity = "random"
+velocity_amplitude = 1.0
+e = 1.0
+seed = 5
+[resolution]
+kernel = "lucy"
+h = 3.0
+[time]
+dt = 2.0
+steps = 100
+[output]
+every = 10
+[effects.pressure]
+"""
+
+
 def test_blow_up_keeps_the_last_good_state(tmp_path, capsys):
     """A time step far past the stability limit: the run stops with where and when, and the last good state
     is on disk."""
-    from tests.spam.scenes import fluid, to_toml
-
     scene = tmp_path / "unstable.toml"
     # an ideal gas stepped at dt = 2 (about 3 sound-crossing times of a particle spacing per step):
     # the energy equation drives some temperature negative within a few steps
-    d = fluid(n=10, eos="ideal_gas", dt=2.0, steps=100, velocity_amplitude=1.0)
-    scene.write_text(to_toml(d))
+    scene.write_text(UNSTABLE)
     out = tmp_path / "b"
     code = main(["run", str(scene), "--set", "output.every=1", "--out", str(out), "--quiet"])
     assert code == 3

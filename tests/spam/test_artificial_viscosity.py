@@ -11,14 +11,14 @@ stay as heat after the round trip; the tests ask for more than 15 %.
 import numpy as np
 import pytest
 
+from comparisons.solvers import load_scene
 from spam import solver
 from spam.integrators import rk4
-from tests.spam.scenes import scene_from
 
 
 def _streams(effects):
     n = 120
-    return scene_from({
+    return load_scene({
         "scene": {"name": "colliding-streams", "solver": "spam"},
         "domain": {"dimension": 1, "lower": [0.0], "upper": [float(n)]},
         "boundaries": {"x": "periodic"},

@@ -7,8 +7,9 @@ by the undamped equations up to the RK4 truncation error, which at these steps i
 import numpy as np
 import pytest
 
+from comparisons.solvers import load_scene
 from spam import solver
-from tests.spam.scenes import fluid, scene_from
+from tests.spam.scenes import fluid
 
 MOMENTUM_EFFECT_SETS = {
     "pressure": {"pressure": {}},
@@ -26,7 +27,7 @@ def _drift(result, key):
 
 @pytest.mark.parametrize("name", list(MOMENTUM_EFFECT_SETS))
 def test_linear_momentum_to_round_off(name):
-    scene = scene_from(fluid(n=10, steps=200, effects=MOMENTUM_EFFECT_SETS[name]))
+    scene = load_scene(fluid(n=10, steps=200, effects=MOMENTUM_EFFECT_SETS[name]))
     r = solver.run(scene, progress=False)
     p = np.array([r.series["momentum_x"], r.series["momentum_y"]])
     scale = np.sqrt(2 * r.series["kinetic"][0] * 100)  # |p| of the particles, for a relative measure
@@ -37,7 +38,7 @@ def test_linear_momentum_to_round_off(name):
 def test_energy_periodic_fluid_1000_rk4_steps(eos, material):
     d = fluid(n=12, eos=eos, dt=0.02, steps=1000)
     d["material"].update(material)
-    r = solver.run(scene_from(d), progress=False)
+    r = solver.run(load_scene(d), progress=False)
     assert r.series["kinetic"][-1] != pytest.approx(r.series["kinetic"][0], rel=1e-3)  # energy does move around
     assert _drift(r, "total") < 1e-6
 
@@ -51,14 +52,14 @@ def test_energy_with_mirror_walls_and_gravity():
                           "y_lower": walls, "y_upper": walls},
               effects={"pressure": {}, "gravity": {"g": [0.0, -0.05]}, "core": {"epsilon": 1.0, "sigma": 1.0}})
     d["initial"]["origin"] = [0.3, 0.3]  # the lowest row sits inside the self-image core range
-    r = solver.run(scene_from(d), progress=False)
+    r = solver.run(load_scene(d), progress=False)
     assert r.series["mirror"][0] > 0
     assert _drift(r, "total") < 1e-6
 
 
 def test_damping_removes_energy_monotonically():
     d = fluid(n=10, dt=0.02, steps=300, effects={"pressure": {}, "damping": {"tau": 1.0}})
-    r = solver.run(scene_from(d), progress=False)
+    r = solver.run(load_scene(d), progress=False)
     total = np.array(r.series["total"])
     assert (np.diff(total) < 0).all()
 
@@ -71,7 +72,7 @@ def test_energy_in_one_and_three_dimensions(dim, n):
     d["boundaries"] = {"xyz"[a]: "periodic" for a in range(dim)}
     d["initial"]["counts"] = [n] * dim
     d["resolution"]["h"] = 2.5 if dim == 3 else 3.0
-    r = solver.run(scene_from(d), progress=False)
+    r = solver.run(load_scene(d), progress=False)
     assert r.series["neighbours"][0] > 0
     assert _drift(r, "total") < 1e-6
 
@@ -79,8 +80,8 @@ def test_energy_in_one_and_three_dimensions(dim, n):
 def test_continuity_density_tracks_the_summation_density():
     """rho_dot = sum_j m_j v_ij . grad_i w_ij is the exact time derivative of the summed density [book 3.7]:
     integrated with RK4 the two stay together to the integration error."""
-    a = scene_from(fluid(n=10, steps=100, dt=0.01))
-    b = scene_from(fluid(n=10, steps=100, dt=0.01), overrides=["resolution.density=continuity"])
+    a = load_scene(fluid(n=10, steps=100, dt=0.01))
+    b = load_scene(fluid(n=10, steps=100, dt=0.01), overrides=["resolution.density=continuity"])
     ra, rb = solver.run(a, progress=False), solver.run(b, progress=False)
     from spam.solver import initial_state
 

@@ -2,12 +2,13 @@
 
 import numpy as np
 
+from comparisons.solvers import load_scene
 from spam import solver
-from tests.spam.scenes import fluid, scene_from
+from tests.spam.scenes import fluid
 
 
 def _run(effects, **kw):
-    r = solver.run(scene_from(fluid(n=8, steps=4, effects=effects, **kw)), progress=False)
+    r = solver.run(load_scene(fluid(n=8, steps=4, effects=effects, **kw)), progress=False)
     return r.counters
 
 
@@ -30,8 +31,8 @@ def test_viscosity_allocates_the_velocity_gradient_only():
 
 def test_unlisted_conduction_changes_nothing():
     """Listing conduction with zero temperature contrast changes nothing; removing it removes its pass."""
-    a = solver.run(scene_from(fluid(n=8, steps=20, effects={"pressure": {}})), progress=False)
-    b = solver.run(scene_from(fluid(n=8, steps=20, effects={"pressure": {}, "heat_conduction": {"D_T": 0.25}})),
+    a = solver.run(load_scene(fluid(n=8, steps=20, effects={"pressure": {}})), progress=False)
+    b = solver.run(load_scene(fluid(n=8, steps=20, effects={"pressure": {}, "heat_conduction": {"D_T": 0.25}})),
                    progress=False)
     # uniform e = 1 initially, but compression heating creates gradients, so conduction does act:
     assert np.abs(a.state - b.state).max() > 0
@@ -43,7 +44,7 @@ def test_xsph_moves_particles_with_the_averaged_velocity():
     mass-weighted position rate equals the momentum exactly, while individual rates differ from v."""
     from spam.solver import initial_state
 
-    y, _, rates = initial_state(scene_from(fluid(n=8, effects={"pressure": {}, "xsph": {}})))
+    y, _, rates = initial_state(load_scene(fluid(n=8, effects={"pressure": {}, "xsph": {}})))
     dy = rates(y, 0.0)
     v = y[:, 2:4]
     assert np.abs(dy[:, :2] - v).max() > 1e-3

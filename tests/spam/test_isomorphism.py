@@ -2,19 +2,20 @@
 
 import numpy as np
 
+from comparisons.solvers import load_scene
 from spam import md, solver
-from tests.spam.scenes import fluid, scene_from
+from tests.spam.scenes import fluid
 
 
 def test_lucy_fluid_trajectories_equal_md_to_1e12():
-    spam_scene = scene_from(fluid(n=10, eos="polytropic", dt=0.02, steps=1000))
+    spam_scene = load_scene(fluid(n=10, eos="polytropic", dt=0.02, steps=1000))
     md_dict = fluid(n=10, dt=0.02, steps=1000)
     md_dict["scene"]["solver"] = "md"
     for key in ("resolution", "effects"):
         md_dict.pop(key)
     md_dict["material"] = {"mass": 1.0}
     md_dict["potential"] = {"kind": "kernel", "kernel": "lucy", "h": 3.0, "epsilon": 1.0}
-    md_scene = scene_from(md_dict)
+    md_scene = load_scene(md_dict)
     a = solver.run(spam_scene, progress=False)
     b = md.run(md_scene, progress=False)
     assert a.state.shape == b.state.shape == (100, 4)

@@ -5,12 +5,12 @@ import pytest
 from comparisons.solvers import load_scene
 from spam.core.scene import SceneError
 from tests.conftest import SCENES
-from tests.spam.scenes import fluid, scene_from
+from tests.spam.scenes import fluid
 
 
 def _fails(d, *needles, overrides=()):
     with pytest.raises(SceneError) as err:
-        scene_from(d, overrides)
+        load_scene(d, overrides)
     for needle in needles:
         assert needle in str(err.value), str(err.value)
 
@@ -66,13 +66,13 @@ def test_bad_choice_lists_the_allowed_values():
 
 
 def test_override_goes_through_the_same_validation():
-    s = scene_from(fluid(), overrides=["resolution.h=2.5"])
+    s = load_scene(fluid(), overrides=["resolution.h=2.5"])
     assert s.resolution.h == 2.5
 
 
 def test_override_removes_or_adds_an_effect_table():
     """'effects.NAME=false' switches a listed effect off; 'effects.NAME={}' lists one with its defaults."""
-    s = scene_from(fluid(), overrides=["effects.pressure=false", "effects.xsph={}"])
+    s = load_scene(fluid(), overrides=["effects.pressure=false", "effects.xsph={}"])
     assert "pressure" not in s.effects and "xsph" in s.effects
 
 

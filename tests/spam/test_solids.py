@@ -4,9 +4,9 @@ radial return (the rule shared with the finite elements) and tensile failure."""
 import numpy as np
 import pytest
 
+from comparisons.solvers import load_scene
 from spam import solver
 from spam.core.solids.plasticity import SHEAR, yield_ratio
-from tests.spam.scenes import to_toml
 
 ELASTIC = {
     "scene": {"name": "elastic", "solver": "spam"},
@@ -21,22 +21,15 @@ ELASTIC = {
 }
 
 
-def _scene(tmp_path, patch=None, **sections):
-    from comparisons.solvers import load_scene
-
-    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in ELASTIC.items()}
-    for key, value in sections.items():
-        data[key] = value
-    path = tmp_path / "scene.toml"
-    path.write_text(to_toml(data))
-    return load_scene(path, patch or [])
+def _scene(patch=None, **sections):
+    return load_scene({**ELASTIC, **sections}, patch or [])
 
 
-def test_shear_wave_travels_at_the_shear_sound_speed(tmp_path):
+def test_shear_wave_travels_at_the_shear_sound_speed():
     """A standing shear wave v_x = A sin(k y) in the stress-free lattice oscillates at omega = k sqrt(eta/rho):
     KE = KE_0 cos^2(omega t) to 3 % in omega (SPAM gradients carry the lattice-sum factor), and the total energy
     (kinetic + EOS + stored shear energy) stays constant to 1e-7."""
-    scene = _scene(tmp_path)
+    scene = _scene()
     k = 2 * np.pi / 32.0
 
     def start(sc):
@@ -54,14 +47,14 @@ def test_shear_wave_travels_at_the_shear_sound_speed(tmp_path):
 
 
 @pytest.mark.parametrize("jaumann", [True, False])
-def test_jaumann_rotation_of_a_rigidly_rotating_body(tmp_path, jaumann):
+def test_jaumann_rotation_of_a_rigidly_rotating_body(jaumann):
     """Rigid rotation v = omega x r strains nothing: with the Jaumann term the deviator turns at omega,
     (d s_xx/dt, d s_xy/dt) = (-2 omega s_xy, 2 omega s_xx) [book 8.6], and the invariant s_xx^2 + s_xy^2 has
     zero rate; without it the stress stays fixed in the lab. Interior particles, to 2 % (lattice sums)."""
     effects = {"pressure": {}, "elasticity": {"shear_modulus": 0.5}}
     if jaumann:
         effects["jaumann"] = {}
-    scene = _scene(tmp_path, boundaries={"x": "open", "y": "open"}, effects=effects)
+    scene = _scene(boundaries={"x": "open", "y": "open"}, effects=effects)
     y, model, rates = solver.initial_state(scene)
     omega = 0.01
     r = y[:, :2] - 16.0
@@ -76,10 +69,10 @@ def test_jaumann_rotation_of_a_rigidly_rotating_body(tmp_path, jaumann):
     assert np.abs(invariant_rate).max() < 0.02 * 4 * omega * (s0 ** 2).sum()
 
 
-def test_radial_return_lands_on_the_yield_surface(tmp_path):
+def test_radial_return_lands_on_the_yield_surface():
     """After a step every deviator outside the yield surface is scaled back onto it (ratio 1 to 1e-12, direction
     kept); those inside are untouched [book 9.7; convention (b), SPEC A.17.4]."""
-    scene = _scene(tmp_path, patch=["effects.plasticity.yield_stress=0.01"])
+    scene = _scene(patch=["effects.plasticity.yield_stress=0.01"])
     y, model, rates = solver.initial_state(scene)
     rng = np.random.default_rng(3)
     s = rng.normal(0.0, 0.01, (model.n, 2))
@@ -94,10 +87,10 @@ def test_radial_return_lands_on_the_yield_surface(tmp_path):
     assert np.array_equal(out[~outside], s[~outside])
 
 
-def test_tensile_failure_unloads_and_resets(tmp_path):
+def test_tensile_failure_unloads_and_resets():
     """A lattice stretched 10 % (mean stress -P = 0.12) past sigma_tensile = 0.05: every particle fails, carries no
     stress (no force), and after the step its deviator is zero and its continuity density back at rho0 [book 9.13]."""
-    scene = _scene(tmp_path, patch=["effects.tensile_failure.stress=0.05", "resolution.density=continuity",
+    scene = _scene(patch=["effects.tensile_failure.stress=0.05", "resolution.density=continuity",
                                     "initial.spacing=1.1", "domain.upper=[35.2, 35.2]"])
     y, model, rates = solver.initial_state(scene)
     y[:, rates.col_s:rates.col_s + 2] = [0.02, 0.01]
@@ -109,7 +102,7 @@ def test_tensile_failure_unloads_and_resets(tmp_path):
     assert np.all(after[:, rates.col_rho] == 1.0)
 
 
-def test_torque_correction_restores_angular_momentum(tmp_path):
+def test_torque_correction_restores_angular_momentum():
     """Book 8.9, Fig. 8.8: an elastic disk of 202 particles spun rigidly (omega = 0.05) for 60 time units. The
     non-central SPAM pair forces lose 24 % of its angular momentum (to 3 % here); with the pairwise corrective
     torques the loss is below 1e-8. The price (a finding): the corrections' work raises the total energy by about
@@ -119,7 +112,7 @@ def test_torque_correction_restores_angular_momentum(tmp_path):
 
     def run(extra):
         effects = {"pressure": {}, "elasticity": {"shear_modulus": 0.5}, "jaumann": {}, **extra}
-        scene = _scene(tmp_path, domain={"lower": [-15.0, -15.0], "upper": [15.0, 15.0]},
+        scene = _scene(domain={"lower": [-15.0, -15.0], "upper": [15.0, 15.0]},
                        boundaries={"x": "open", "y": "open"},
                        initial={"lattice": "triangular", "counts": [20, 24], "spacing": 1.0746,
                                 "origin": [-10.7, -10.7]},
@@ -146,11 +139,11 @@ def test_torque_correction_restores_angular_momentum(tmp_path):
 
 
 @pytest.mark.parametrize("frame", ["lab", "stream"])
-def test_damping_frames(tmp_path, frame):
+def test_damping_frames(frame):
     """Drag -v/tau in the lab frame, -(v - <v>)/tau relative to the local stream velocity [book 9.7]: a uniformly
     translating lattice is slowed by the first and untouched by the second (its <v> is v), while a particle
     moving against its neighbours is slowed by both."""
-    scene = _scene(tmp_path, effects={"pressure": {}, "damping": {"tau": 10.0, "frame": frame}})
+    scene = _scene(effects={"pressure": {}, "damping": {"tau": 10.0, "frame": frame}})
     y, model, rates = solver.initial_state(scene)
     y[:, 2] = 0.1
     y[0, 3] = 0.05
