@@ -93,10 +93,10 @@ def cmd_compare(args) -> int:
         rb.rescore(Path(args.out or Path("runs") / f"compare-{args.problem}"), progress=not args.quiet)
         return 0
     if args.quick:
-        runs = [(N, h) for N in (args.N or [450, 1250]) for h in (args.h or [3.0])]
+        runs = [(N, h) for N in (args.N or [450, 1250]) for h in (args.h_dx or [3.0])]
         t_book, grid_nx = args.t_end or 100.0, args.grid or 100
     else:
-        runs = rb.runs_of(args.sweep, args.N, args.h)
+        runs = rb.runs_of(args.sweep, args.N, args.h_dx)
         t_book, grid_nx = args.t_end or (1000.0 if args.start_from == "grid" else 10000.0), args.grid or 100
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
@@ -113,7 +113,7 @@ def compare_solid(args) -> int:
     if args.rescore:
         solids.rescore(out)
         return 0
-    solids.compare(args.problem, tuple(dxs), tuple(args.h_dx), args.dt_dx, args.fe_element, t_load, args.speed,
+    solids.compare(args.problem, tuple(dxs), tuple(args.h_dx or [3.0]), args.dt_dx, args.fe_element, t_load, args.speed,
                    args.t_end or None, out, progress=not args.quiet, threshold=args.threshold,
                    spam_set=tuple(args.spam_set))
     return 0
@@ -170,9 +170,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("problem", choices=["rayleigh-benard", "tension", "penetration"], help="the comparison to run")
     c.add_argument("--dx", type=float, nargs="+",
                    help="tension/penetration: particle spacings (default 2 1 0.5; N = body area / dx^2)")
-    c.add_argument("--h-dx", type=float, nargs="+", default=[3.0], dest="h_dx",
-                   help="tension/penetration: h in particle spacings, one run per value and spacing (default 3, book "
-                        "9.7 and 9.13; an h sweep: --dx 1 --h-dx 2 2.5 3 4)")
+    c.add_argument("--h-dx", type=float, nargs="+", dest="h_dx",
+                   help="smoothing length h in particle spacings, one run per value (and N or spacing); "
+                        "rayleigh-benard default: those of the sweep; tension/penetration default 3, book 9.7 and "
+                        "9.13 (an h sweep: --dx 1 --h-dx 2 2.5 3 4)")
     c.add_argument("--dt-dx", type=float, default=0.1, dest="dt_dx",
                    help="tension/penetration: SPAM time step per unit spacing (default 0.1)")
     c.add_argument("--fe-element", type=float, nargs="+", default=None, dest="fe_element",
@@ -189,7 +190,6 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--threshold", action="store_true",
                    help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
     c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")
-    c.add_argument("--h", type=float, nargs="+", help="smoothing lengths h/dx (default: those of the sweep)")
     c.add_argument("--sweep", choices=["N", "h", "joint"], default="N",
                    help="N: N = 1250, 5000, 20000 at h/dx = 3; h: h/dx = 2, 2.5, 3, 4 at N = 5000; joint: N as in "
                         "the N sweep with h/dx = 3 (N/5000)^(1/4), neighbours ~ N^(1/2) (default N)")

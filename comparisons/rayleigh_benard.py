@@ -265,7 +265,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     s = result.series
     t_b = np.asarray(s["time"]) * scale
     mass = s["mass"][-1]
-    ke = np.asarray(s["kinetic"]) / mass * M0
+    ke = np.asarray(s["kinetic_energy"]) / mass * M0
     ke_grid = grid.ke_per_mass * M0
     # the history against the grid's at the same book time (a steady grid state when started from it)
     history = np.full_like(ke, ke_grid) if start == "grid" else \
@@ -312,7 +312,7 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     scale = H0 / box_height(N)
     s = run["series"]
     t_b = np.asarray(s["time"]) * scale
-    ke = np.asarray(s["kinetic"]) / s["mass"][-1] * M0
+    ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
     row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
            "solver": "spam", "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N), "h_dx": h_dx,
            "dt": dt, "t_book": float(t_b[-1]), "ke_book": float(ke[-1]), "wall_seconds": run["wall_seconds"],

@@ -106,10 +106,8 @@ def ball_through(scene, series) -> bool:
 
 def flow_stress(scene) -> float:
     """Uniaxial flow stress sigma_xx at yield: Y for the longitudinal rule, 2 Y for the shear rule (book 9.13)."""
-    fx = scene.effects
-    Y, rule = (fx.plasticity.yield_strength, fx.plasticity.rule) if scene.solver == "fe" else \
-        (fx.plasticity.yield_stress, fx.plasticity.rule)
-    return {"longitudinal_2d": Y, "shear": 2.0 * Y}[rule]
+    p = scene.effects.plasticity
+    return {"longitudinal_2d": p.yield_stress, "shear": 2.0 * p.yield_stress}[p.rule]
 
 
 def neck_position(x0, x, bins: int) -> float:

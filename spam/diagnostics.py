@@ -33,25 +33,26 @@ def diagnostics(model, fields: dict) -> dict:
     mirror = float(fields["mirror_energy"].sum()) if fields["mirror_energy"].size else 0.0
     gradient = float(fields["gradient_energy"].sum()) if "gradient_energy" in fields else 0.0
     if gradient:  # the surface and curvature potentials of book 8.2 and 5.7
-        out["gradient"] = gradient
+        out["gradient_energy"] = gradient
     elastic = 0.0
     if "deviator" in fields:  # stored shear energy, sum of m/rho (s_xx^2 + s_xy^2) / (2 eta) [book 9.7]
         s = fields["deviator"][:n]
         elastic = float((m / fields["rho"][:n] * (s[:, 0] ** 2 + s[:, 1] ** 2)).sum()) / (2.0 * model.elastic_eta)
-        out["elastic"] = elastic
+        out["elastic_energy"] = elastic
     ball = 0.0
     if "ball" in fields:  # the rigid ball of book 9.11: its motion, momentum and contact energy count in the totals
         bl = fields["ball"]
         for a in range(D):
             out[f"ball_{'xyz'[a]}"], out[f"ball_v{'xyz'[a]}"] = float(bl["x"][a]), float(bl["v"][a])
             out[f"momentum_{'xyz'[a]}"] += bl["mass"] * float(bl["v"][a])
-        out["ball_kinetic"] = 0.5 * bl["mass"] * float(bl["v"] @ bl["v"])
-        out["contact"] = bl["contact_energy"]
+        out["ball_kinetic_energy"] = 0.5 * bl["mass"] * float(bl["v"] @ bl["v"])
+        out["contact_energy"] = bl["contact_energy"]
         if "deflection" in bl:
             out["deflection"], out["body_shift"] = bl["deflection"], bl["body_shift"]
-        ball = out["ball_kinetic"] + out["contact"]
-    out.update(kinetic=kinetic, internal=internal, gravitational=gravitational, core=core, mirror=mirror,
-               total=kinetic + internal + gravitational + core + mirror + elastic + ball + gradient)
+        ball = out["ball_kinetic_energy"] + out["contact_energy"]
+    out.update(kinetic_energy=kinetic, internal_energy=internal, gravitational_energy=gravitational,
+               core_energy=core, mirror_energy=mirror,
+               total_energy=kinetic + internal + gravitational + core + mirror + elastic + ball + gradient)
     if "boundary_heat" in fields:
         for c, (heat, work) in enumerate(zip(fields["boundary_heat"], fields["boundary_work"])):
             if b.kinds[c // 2] in ("mirror", "fixed"):
@@ -106,8 +107,8 @@ def energy_budget(series: dict) -> dict:
     for key in series:
         if key.startswith(("heat_", "work_")):
             out[key] = float(np.trapezoid(series[key], t))
-    out["gravity_work"] = -(series["gravitational"][-1] - series["gravitational"][0])
-    out["energy_change"] = series["total"][-1] - series["total"][0]
+    out["gravity_work"] = -(series["gravitational_energy"][-1] - series["gravitational_energy"][0])
+    out["energy_change"] = series["total_energy"][-1] - series["total_energy"][0]
     out["reflections"] = series["reflection_energy"][-1] - series["reflection_energy"][0]
     exchanged = sum(v for k, v in out.items() if k.startswith(("heat_", "work_"))) + out["reflections"]
     out["residual"] = out["energy_change"] - exchanged

@@ -420,8 +420,8 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
 def table(result) -> list[dict]:
     s = result.series
     rows = []
-    for key in ("total", "kinetic", "internal", "momentum_x", "momentum_y", "angular_momentum", "P_xy",
-                "rho_min", "rho_max", "neighbours"):
+    for key in ("total_energy", "kinetic_energy", "internal_energy", "momentum_x", "momentum_y", "angular_momentum",
+                "P_xy", "rho_min", "rho_max", "neighbours"):
         if key in s:
             rows.append({"quantity": key, "initial": s[key][0], "final": s[key][-1]})
     scene = result.scene
@@ -431,13 +431,14 @@ def table(result) -> list[dict]:
         volume = float(np.prod(np.subtract(scene.domain.upper, scene.domain.lower)))
         work = -b.shear_rate * volume * np.trapezoid(s["P_xy"], s["time"])
         rows.append({"quantity": "shear work -eps_dot V int P_xy dt", "initial": 0.0, "final": work})
-        rows.append({"quantity": "energy change", "initial": 0.0, "final": s["total"][-1] - s["total"][0]})
+        rows.append({"quantity": "energy change", "initial": 0.0,
+                     "final": s["total_energy"][-1] - s["total_energy"][0]})
     elif any(k.startswith("heat_") for k in s):  # walls exchange energy with the fluid [book 5.10]
         rows += [{"quantity": f"integral of {k}" if k.startswith(("heat_", "work_")) else k, "initial": 0.0,
                   "final": v} for k, v in energy_budget(s).items()]
-    elif "total" in s and s["total"][0]:
+    elif "total_energy" in s and s["total_energy"][0]:
         rows.append({"quantity": "relative energy drift", "initial": 0.0,
-                     "final": (s["total"][-1] - s["total"][0]) / abs(s["total"][0])})
+                     "final": (s["total_energy"][-1] - s["total_energy"][0]) / abs(s["total_energy"][0])})
     rows.append({"quantity": "particle-updates per second", "initial": "",
                  "final": result.counters.get("particle_updates_per_second", float("nan"))})
     return rows

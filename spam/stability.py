@@ -43,7 +43,7 @@ def run(remedy: str = "none", seed: float = 1.6e-5, overrides=(), progress=False
         raise ValueError(f"remedy = {remedy!r}: expected one of {', '.join(REMEDIES)}")
     scene = load_scene(SCENE, [*REMEDIES[remedy], f"initial.kick=[0, {seed}, 0.0]", *overrides], solver=solver)
     result = solver.run(scene, progress=progress)
-    t, ke = np.asarray(result.series["time"]), np.asarray(result.series["kinetic"])
-    return {"remedy": remedy, "seed": seed, "time": t, "kinetic": ke, "growth_rate": growth_rate(t, ke),
+    t, ke = np.asarray(result.series["time"]), np.asarray(result.series["kinetic_energy"])
+    return {"remedy": remedy, "seed": seed, "time": t, "kinetic_energy": ke, "growth_rate": growth_rate(t, ke),
             "growth": float(ke.max() / ke[0]), "final_growth": float(ke[-1] / ke[0]),
             "wall_seconds": result.wall_seconds}

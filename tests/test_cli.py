@@ -20,7 +20,7 @@ def test_run_writes_result_with_provenance(tmp_path, capsys):
     assert prov["scene"]["scene"]["scene"]["name"] == "book-1.9-molecular-dynamics"
     assert prov["threads"] >= 1 and prov["code_version"]
     assert r["wall_seconds"] > 0
-    assert len(r["series"]["time"]) == len(r["series"]["total"]) >= 2
+    assert len(r["series"]["time"]) == len(r["series"]["total_energy"]) >= 2
     vtu = sorted((out / "fields").glob("*.vtu"))
     assert len(vtu) == 2
     import meshio
@@ -29,7 +29,7 @@ def test_run_writes_result_with_provenance(tmp_path, capsys):
     assert mesh.points.shape == (16, 3) and "velocity" in mesh.point_data
     state = np.load(out / r["snapshots"][-1]["npz"])
     assert state["x"].shape == (16, 2)
-    assert "| total |" in capsys.readouterr().out
+    assert "| total_energy |" in capsys.readouterr().out
 
 
 def test_invalid_scene_exits_2_with_the_key(tmp_path, capsys):

@@ -122,7 +122,7 @@ def figure_9_7(out_dir: Path, quick: bool) -> list[dict]:
         "v0.25_eps1": penetration(out_dir / "v0.25_eps1", ref["dent"], quick),
         "v0.50_eps1": penetration(out_dir / "v0.50_eps1", ref["perforation"], quick),
         "v0.50_eps2": penetration(out_dir / "v0.50_eps2", ref["perforation"], quick,
-                                  extra=["effects.failure.plastic_strain=2.0"]),
+                                  extra=["effects.tensile_failure.plastic_strain=2.0"]),
     }
     rows = []
     for name, r in runs.items():

@@ -42,10 +42,9 @@ def figure_1_7(out: Path, quick: bool) -> list[dict]:
     quick: to t = 3."""
     r = _run("book-1.9-molecular-dynamics.toml", ["output.every=10"] + (["time.t_end=3.0"] if quick else []), out,
              module=md)
-    t, E = np.array(r.series["time"]), np.array(r.series["total"])
-    rows = [{"time": a, "total": b, "kinetic": c} for a, b, c in zip(t, E, r.series["kinetic"])]
-    write_csv(out / "fig1.7-energy.csv", rows)
-    _plot(out / "fig1.7-energy.png", t, {"total": (E, "-"), "kinetic": (r.series["kinetic"], "--")}, "t", "energy",
+    t, E, K = (np.array(r.series[k]) for k in ("time", "total_energy", "kinetic_energy"))
+    write_csv(out / "fig1.7-energy.csv", [{"time": a, "total_energy": b, "kinetic_energy": c} for a, b, c in zip(t, E, K)])
+    _plot(out / "fig1.7-energy.png", t, {"total": (E, "-"), "kinetic": (K, "--")}, "t", "energy",
           "Book 1.9: 16-particle MD, RK4, dt = 0.002")
     return [book_entry(f"total energy at t = {t[-1]:.3g}", 16.0, E[-1], "RK4 keeps five digits to t = 12 (book 1.9)")]
 
@@ -101,7 +100,7 @@ def figure_5_9(out: Path, quick: bool) -> list[dict]:
     n = r.resolution["N"]
     w0 = Kernel("lucy", 2, 3.0).w0
     t = np.array(r.series["time"])
-    e = (np.array(r.series["kinetic"]) + np.array(r.series["internal"]) - n * w0 / 2) / n
+    e = (np.array(r.series["kinetic_energy"]) + np.array(r.series["internal_energy"]) - n * w0 / 2) / n
     stress = -np.array(r.series["P_xy"])
     write_csv(out / "fig5.9.csv", [{"time": a, "shear_stress": b, "energy_per_particle": c}
                                    for a, b, c in zip(t, stress, e)])
@@ -135,9 +134,9 @@ def figure_8_3(out: Path, quick: bool) -> list[dict]:
     rows = []
     for r in runs:
         label = f"seed {r['seed']:.1e}" if r["remedy"] == "none" else f"{r['remedy']} (seed {r['seed']:.1e})"
-        ax.semilogy(r["time"], r["kinetic"], "-" if r["remedy"] == "none" else "--", label=label)
-        rows += [{"remedy": r["remedy"], "seed": r["seed"], "time": t, "kinetic": k}
-                 for t, k in zip(r["time"], r["kinetic"])]
+        ax.semilogy(r["time"], r["kinetic_energy"], "-" if r["remedy"] == "none" else "--", label=label)
+        rows += [{"remedy": r["remedy"], "seed": r["seed"], "time": t, "kinetic_energy": k}
+                 for t, k in zip(r["time"], r["kinetic_energy"])]
     ax.set(xlabel="t", ylabel="kinetic energy", title="Book Fig. 8.3: tensile instability, 1 % biaxial tension")
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()

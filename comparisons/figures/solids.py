@@ -166,7 +166,7 @@ def outcome(scene, result) -> str:
     tail = max(2, len(s["time"]) // 10)
     t, shift = np.asarray(s["time"][-tail:]), np.asarray(s["body_shift"][-tail:])
     relative = direction * (s["ball_vy"][-1] - np.polyfit(t, shift, 1)[0])
-    if max(s["contact"][-tail:]) == 0.0 and relative > 0.0:
+    if max(s["contact_energy"][-tail:]) == 0.0 and relative > 0.0:
         return "perforation"
     if direction * s["ball_vy"][-1] < 0:
         return "bounce"

@@ -37,7 +37,7 @@ class Material:
     bulk_modulus: float = 0.0  # 0: from the Lame constants (lambda + eta in 2D, lambda + 2 eta/3 for von Mises)
     m: float = 4.0
     n: float = 8.0
-    yield_strength: float = np.inf  # inf: elastic
+    yield_stress: float = np.inf  # inf: elastic
     rule: str = "longitudinal_2d"
     jaumann: bool = True
     av_linear: float = 0.0
@@ -69,9 +69,9 @@ class Material:
         par[forces.EOS_KIND] = EOS[self.eos]
         par[forces.EOS_M] = self.m
         par[forces.EOS_N] = self.n
-        par[forces.YIELD] = self.yield_strength if np.isfinite(self.yield_strength) else 1.0
+        par[forces.YIELD] = self.yield_stress if np.isfinite(self.yield_stress) else 1.0
         par[forces.RULE] = RULES[self.rule]
-        par[forces.PLASTIC] = float(np.isfinite(self.yield_strength))
+        par[forces.PLASTIC] = float(np.isfinite(self.yield_stress))
         par[forces.JAUMANN] = float(self.jaumann)
         par[forces.AV_LINEAR] = self.av_linear
         par[forces.AV_QUADRATIC] = self.av_quadratic
@@ -227,8 +227,8 @@ class Body:
 
     def energies(self) -> dict:
         ball = self.projectile.kinetic_energy() if self.projectile is not None else 0.0
-        e = {"kinetic": self.kinetic_energy(), "ball_kinetic": ball, "stored": self.stored_energy(),
-             "contact": self.penalty, **self.totals}
+        e = {"kinetic_energy": self.kinetic_energy(), "ball_kinetic_energy": ball,
+             "stored_energy": self.stored_energy(), "contact_energy": self.penalty, **self.totals}
         e["energy_error"] = self.energy_sum() - self.energy0
         return e
 

@@ -26,13 +26,13 @@ from continuum.fe.output import render, state_arrays, to_meshio
 
 EFFECTS = {
     "plasticity": {
-        "yield_strength": Key(float, doc="yield strength Y in the convention of `rule`", check=positive),
+        "yield_stress": Key(float, doc="yield stress Y in the convention of `rule`", check=positive),
         "rule": Key(str, "longitudinal_2d", "yield invariant (spam.core.solids.plasticity)", choices=tuple(RULES)),
     },
     "jaumann": {},
-    "failure": {
-        "tensile_stress": Key(float, math.inf, "erode an element whose mean stress (s_xx+s_yy)/2 reaches this",
-                              check=positive),
+    "tensile_failure": {
+        "stress": Key(float, math.inf, "erode an element whose mean stress (s_xx+s_yy)/2 reaches this",
+                      check=positive),
         "plastic_strain": Key(float, math.inf, "erode an element whose plastic strain (W_p / Y) reaches this",
                               check=positive),
     },
@@ -54,8 +54,6 @@ SCHEMA = {
         "dimension": Key(int, 2, "space dimension (plane strain)", choices=(2,)),
         "lower": Key(list, doc="[x0, y0] of the body's box", length=2, item=float),
         "upper": Key(list, doc="[x1, y1] of the body's box", length=2, item=float),
-        "shape": Key(str, "rectangle", "body shape", choices=("rectangle", "tapered_bar", "file")),
-        "mesh_file": Key(str, "", "mesh file read by meshio when shape = 'file'"),
     },
     "boundaries": {
         "ends": Key(str, "free", "x-ends of the body", choices=("free", "velocity")),
@@ -72,6 +70,9 @@ SCHEMA = {
         "n": Key(float, 8.0, "(m, n) cold curve exponent n > m", check=positive),
     },
     "initial": {
+        "shape": Key(str, "box", "body shape: the box, the tapered bar of book 9.5, or a mesh file",
+                     choices=("box", "tapered_bar", "file")),
+        "mesh_file": Key(str, "", "mesh file read by meshio when shape = 'file'"),
         "velocity": Key(list, [0.0, 0.0], "initial body velocity", length=2, item=float),
         "zero_momentum": Key(bool, False, "give the body the velocity that makes total momentum zero (book 9.9)"),
     },
@@ -108,19 +109,19 @@ SCHEMA = {
 
 def check(scene):
     """Cross-key checks, before any work."""
-    d, fx = scene.domain, scene.effects
+    d, ini, fx = scene.domain, scene.initial, scene.effects
     if not (d.upper[0] > d.lower[0] and d.upper[1] > d.lower[1]):
         raise SceneError(f"key 'domain.upper' = {d.upper!r}: expected each component > domain.lower {d.lower!r}")
-    if d.shape == "file" and not Path(d.mesh_file).is_file():
-        raise SceneError(f"key 'domain.mesh_file' = {d.mesh_file!r}: expected an existing mesh file "
+    if ini.shape == "file" and not Path(ini.mesh_file).is_file():
+        raise SceneError(f"key 'initial.mesh_file' = {ini.mesh_file!r}: expected an existing mesh file "
                          "(shape = 'file')")
     if scene.boundaries.ends == "velocity" and scene.boundaries.end_speed <= 0:
         raise SceneError("key 'boundaries.end_speed' = 0.0: expected a value > 0 when boundaries.ends = 'velocity'")
     if scene.material.eos == "cold_mn" and scene.material.n <= scene.material.m:
         raise SceneError(f"key 'material.n' = {scene.material.n!r}: expected n > material.m = {scene.material.m!r}")
-    if "failure" in fx and "plastic_strain" in fx.failure and math.isfinite(fx.failure.plastic_strain) \
-            and "plasticity" not in fx:
-        raise SceneError("key 'effects.failure.plastic_strain' needs effects.plasticity (no plastic strain without it)")
+    if "tensile_failure" in fx and math.isfinite(fx.tensile_failure.plastic_strain) and "plasticity" not in fx:
+        raise SceneError("key 'effects.tensile_failure.plastic_strain' needs effects.plasticity "
+                         "(no plastic strain without it)")
     if scene.resolution.quadrature == "reduced" and scene.resolution.element == "tri":
         raise SceneError("key 'resolution.quadrature' = 'reduced': expected 'full' for triangles (already 1 point)")
 
@@ -130,9 +131,9 @@ def material_of(scene) -> Material:
     kwargs = dict(density=m.density, lam=m["lambda"], eta=m.eta, eos=m.eos, bulk_modulus=m.bulk_modulus,
                   m=m.m, n=m.n, jaumann="jaumann" in fx)
     if "plasticity" in fx:
-        kwargs.update(yield_strength=fx.plasticity.yield_strength, rule=fx.plasticity.rule)
-    if "failure" in fx:
-        kwargs.update(fail_tension=fx.failure.tensile_stress, fail_plastic_strain=fx.failure.plastic_strain)
+        kwargs.update(yield_stress=fx.plasticity.yield_stress, rule=fx.plasticity.rule)
+    if "tensile_failure" in fx:
+        kwargs.update(fail_tension=fx.tensile_failure.stress, fail_plastic_strain=fx.tensile_failure.plastic_strain)
     if "artificial_viscosity" in fx:
         kwargs.update(av_linear=fx.artificial_viscosity.linear, av_quadratic=fx.artificial_viscosity.quadratic)
     if "hourglass" in fx:
@@ -141,10 +142,10 @@ def material_of(scene) -> Material:
 
 
 def build_mesh(scene):
-    d, r = scene.domain, scene.resolution
-    if d.shape == "file":
-        return from_file(d.mesh_file)
-    make = tapered_bar if d.shape == "tapered_bar" else rectangle
+    d, ini, r = scene.domain, scene.initial, scene.resolution
+    if ini.shape == "file":
+        return from_file(ini.mesh_file)
+    make = tapered_bar if ini.shape == "tapered_bar" else rectangle
     return make(d.lower, d.upper, r.nx, r.ny, r.element)
 
 

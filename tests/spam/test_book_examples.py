@@ -24,12 +24,12 @@ def test_1_9_sixteen_particle_md_energy(book):
     """E = 16 (KE = 16, PE = 0 on the unit lattice); RK4 with dt = 0.002 keeps five digits at t = 12."""
     ref = book["molecular_dynamics_1_9"]
     r = run("book-1.9-molecular-dynamics.toml", module=md)
-    E = np.array(r.series["total"])
-    assert r.series["kinetic"][0] == pytest.approx(16.0, rel=1e-14)
-    assert r.series["internal"][0] == 0.0
+    E = np.array(r.series["total_energy"])
+    assert r.series["kinetic_energy"][0] == pytest.approx(16.0, rel=1e-14)
+    assert r.series["internal_energy"][0] == 0.0
     assert r.series["time"][-1] == pytest.approx(12.0)
     assert np.abs(E - ref["total_energy"]).max() < 0.5 * 10.0 ** (1 - ref["digits_at_t12_rk4_dt0002"]) * 16 / 10
-    assert min(r.series["kinetic"]) < 12.0  # the particles do collide: energy moves into the potential
+    assert min(r.series["kinetic_energy"]) < 12.0  # the particles do collide: energy moves into the potential
 
 
 # ---- 5.6 -------------------------------------------------------------------------------------------------
@@ -62,9 +62,9 @@ def test_5_6_chain_force_constants_and_dispersion(book):
 
 def test_5_6_chain_is_dynamically_stable():
     r = run("book-5.6-eam-chain.toml", "time.t_end=100.0")
-    E = np.array(r.series["total"])
+    E = np.array(r.series["total_energy"])
     assert np.abs(E - E[0]).max() < 1e-9 * abs(E[0]) + 1e-12
-    assert max(r.series["kinetic"]) < 1e-4  # small oscillations stay small
+    assert max(r.series["kinetic_energy"]) < 1e-4  # small oscillations stay small
 
 
 # ---- 5.9 -------------------------------------------------------------------------------------------------
@@ -73,7 +73,7 @@ def _energy_per_particle(r):
     """(comoving kinetic energy + sum_{i<j} w_ij)/N, the book's Fig. 5.9 energy (no self term; SPEC A.14.2)."""
     n = r.resolution["N"]
     w0 = Kernel("lucy", 2, 3.0).w0
-    return (np.array(r.series["kinetic"]) + np.array(r.series["internal"]) - n * w0 / 2) / n
+    return (np.array(r.series["kinetic_energy"]) + np.array(r.series["internal_energy"]) - n * w0 / 2) / n
 
 
 def test_5_9_shear_flow_initial_stress():
@@ -117,7 +117,7 @@ def test_5_3_relaxation_makes_the_density_uniform():
     rho = [summation_density(s["x"], k)[inner(s["x"])] for s in (first, last)]
     assert rho[0].std() > 0.2 and rho[1].std() < 0.05
     assert abs(rho[0].mean() - 1.0) > 0.1 and abs(rho[1].mean() - 1.0) < 0.03
-    assert r.series["kinetic"][-1] < 1e-3 * max(r.series["kinetic"])
+    assert r.series["kinetic_energy"][-1] < 1e-3 * max(r.series["kinetic_energy"])
 
 
 # ---- 3.14 and 3.15 ---------------------------------------------------------------------------------------
@@ -144,7 +144,7 @@ def test_3_14_adiabatic_atmosphere_printed_core():
     bulk = (y >= 6.0) & (y <= 18.0)
     assert np.abs(rho[bulk] - 2 * (1 - y[bulk] / 20)).max() < 0.08
     assert rho[y <= 2.0].max() < 1.7
-    assert r.series["kinetic"][-1] < 1e-2  # relaxed
+    assert r.series["kinetic_energy"][-1] < 1e-2  # relaxed
 
 
 @pytest.mark.slow

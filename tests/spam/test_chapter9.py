@@ -70,8 +70,8 @@ def test_ball_exchanges_momentum_exactly_and_conserves_energy():
     s = r.series
     assert max(abs(v) for v in s["momentum_y"]) < 1e-9 * r.model.mass.sum()
     assert max(abs(v) for v in s["momentum_x"]) < 1e-9 * r.model.mass.sum()
-    assert max(s["contact"]) > 1.0  # the ball did hit the plate
-    drift = np.ptp(s["total"]) / abs(s["ball_kinetic"][0])
+    assert max(s["contact_energy"]) > 1.0  # the ball did hit the plate
+    drift = np.ptp(s["total_energy"]) / abs(s["ball_kinetic_energy"][0])
     assert drift < 1e-6
     assert s["ball_vy"][-1] > -2.0 + 0.05  # and was slowed by it
 
@@ -128,8 +128,8 @@ def test_spamlike_md_conserves_energy_and_momenta():
                        "initial.velocity_amplitude=0.05")
         r = solver_module("spam").run(scene, None, progress=False)
         s = r.series
-        assert s["gradient"][-1] > 0.0  # the surface and curvature terms are live
-        drift[dt] = np.ptp(s["total"]) / abs(s["total"][0])
+        assert s["gradient_energy"][-1] > 0.0  # the surface and curvature terms are live
+        drift[dt] = np.ptp(s["total_energy"]) / abs(s["total_energy"][0])
         assert max(abs(v) for v in s["momentum_x"] + s["momentum_y"]) < 1e-11
         assert np.ptp(s["angular_momentum"]) < 1e-7 * abs(s["angular_momentum"][0])
     assert drift[0.005] < 1e-7
@@ -159,7 +159,7 @@ def test_figure_outcomes():
 
     def run(ball_y, ball_vy, contact, shift=0.0):
         return SimpleNamespace(series={"time": t, "ball_y": [ball_y] * 20, "ball_vy": [ball_vy] * 20,
-                                       "contact": [contact] * 20, "body_shift": [shift] * 20})
+                                       "contact_energy": [contact] * 20, "body_shift": [shift] * 20})
     assert outcome(scene, run(-11.0, -0.5, 0.0)) == "perforation"
     assert outcome(scene, run(0.0, -0.2, 0.0)) == "perforation"  # coasting through its hole
     assert outcome(scene, run(0.0, -0.2, 3.0)) == "embedded"  # still pushing

@@ -30,7 +30,7 @@ def test_linear_momentum_to_round_off(name):
     scene = load_scene(fluid(n=10, steps=200, effects=MOMENTUM_EFFECT_SETS[name]))
     r = solver.run(scene, progress=False)
     p = np.array([r.series["momentum_x"], r.series["momentum_y"]])
-    scale = np.sqrt(2 * r.series["kinetic"][0] * 100)  # |p| of the particles, for a relative measure
+    scale = np.sqrt(2 * r.series["kinetic_energy"][0] * 100)  # |p| of the particles, for a relative measure
     assert np.abs(p - p[:, :1]).max() < 1e-12 * scale
 
 
@@ -39,8 +39,9 @@ def test_energy_periodic_fluid_1000_rk4_steps(eos, material):
     d = fluid(n=12, eos=eos, dt=0.02, steps=1000)
     d["material"].update(material)
     r = solver.run(load_scene(d), progress=False)
-    assert r.series["kinetic"][-1] != pytest.approx(r.series["kinetic"][0], rel=1e-3)  # energy does move around
-    assert _drift(r, "total") < 1e-6
+    ke = r.series["kinetic_energy"]
+    assert ke[-1] != pytest.approx(ke[0], rel=1e-3)  # energy does move around
+    assert _drift(r, "total_energy") < 1e-6
 
 
 def test_energy_with_mirror_walls_and_gravity():
@@ -53,14 +54,14 @@ def test_energy_with_mirror_walls_and_gravity():
               effects={"pressure": {}, "gravity": {"g": [0.0, -0.05]}, "core": {"epsilon": 1.0, "sigma": 1.0}})
     d["initial"]["origin"] = [0.3, 0.3]  # the lowest row sits inside the self-image core range
     r = solver.run(load_scene(d), progress=False)
-    assert r.series["mirror"][0] > 0
-    assert _drift(r, "total") < 1e-6
+    assert r.series["mirror_energy"][0] > 0
+    assert _drift(r, "total_energy") < 1e-6
 
 
 def test_damping_removes_energy_monotonically():
     d = fluid(n=10, dt=0.02, steps=300, effects={"pressure": {}, "damping": {"tau": 1.0}})
     r = solver.run(load_scene(d), progress=False)
-    total = np.array(r.series["total"])
+    total = np.array(r.series["total_energy"])
     assert (np.diff(total) < 0).all()
 
 
@@ -74,7 +75,7 @@ def test_energy_in_one_and_three_dimensions(dim, n):
     d["resolution"]["h"] = 2.5 if dim == 3 else 3.0
     r = solver.run(load_scene(d), progress=False)
     assert r.series["neighbours"][0] > 0
-    assert _drift(r, "total") < 1e-6
+    assert _drift(r, "total_energy") < 1e-6
 
 
 def test_continuity_density_tracks_the_summation_density():

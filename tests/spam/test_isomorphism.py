@@ -24,4 +24,4 @@ def test_lucy_fluid_trajectories_equal_md_to_1e12():
     assert np.abs(a.state - b.state).max() < 1e-12
     # energies: SPAM internal energy sum rho_i/2 = MD pair energy + N w(0)/2 (the self term)
     w0 = 5 / (9 * np.pi)
-    assert abs(a.final["total"] - (b.final["total"] + 100 * w0 / 2)) < 1e-9
+    assert abs(a.final["total_energy"] - (b.final["total_energy"] + 100 * w0 / 2)) < 1e-9

@@ -38,11 +38,11 @@ def test_shear_wave_travels_at_the_shear_sound_speed():
         return y, model, rates
 
     r = solver.run(scene, progress=False, state_factory=start)
-    t, ke = np.array(r.series["time"]), np.array(r.series["kinetic"])
+    t, ke = np.array(r.series["time"]), np.array(r.series["kinetic_energy"])
     early = t < 9.0
     omega = np.arccos(np.sqrt(ke[early] / ke[0]))[1:] / t[early][1:]
     assert np.mean(omega) == pytest.approx(k * np.sqrt(0.5), rel=0.03)
-    total = np.array(r.series["total"])
+    total = np.array(r.series["total_energy"])
     assert np.abs(total / total[0] - 1.0).max() < 1e-7
 
 
@@ -128,7 +128,7 @@ def test_torque_correction_restores_angular_momentum():
             return y, model, Rates(model)
 
         s = solver.run(scene, progress=False, state_factory=disk).series
-        return np.array(s["angular_momentum"]), np.array(s["total"])
+        return np.array(s["angular_momentum"]), np.array(s["total_energy"])
 
     L, E = run({})
     assert L[-1] / L[0] - 1.0 == pytest.approx(-0.24, abs=0.03)

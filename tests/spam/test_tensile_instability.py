@@ -16,8 +16,8 @@ def test_kinetic_energy_grows_exponentially_without_a_remedy(runs):
     r = runs["none"]
     assert 0.11 < r["growth_rate"] < 0.16
     assert r["growth"] > 1e7  # from 1e-10 to the clumped state
-    early = r["kinetic"][r["time"] <= 25.0]
-    assert early.max() < 3.0 * r["kinetic"][0]  # the induction time: flat for about one Einstein period
+    early = r["kinetic_energy"][r["time"] <= 25.0]
+    assert early.max() < 3.0 * r["kinetic_energy"][0]  # the induction time: flat for about one Einstein period
 
 
 def test_artificial_stress_keeps_the_lattice(runs):
@@ -40,4 +40,4 @@ def test_core_caps_the_clumps_but_not_the_growth(runs):
     growth is that of the bare lattice, but the clumped state holds less kinetic energy."""
     core, none = runs["core"], runs["none"]
     assert core["growth_rate"] == pytest.approx(none["growth_rate"], rel=0.05)
-    assert core["kinetic"].max() < 0.5 * none["kinetic"].max()
+    assert core["kinetic_energy"].max() < 0.5 * none["kinetic_energy"].max()

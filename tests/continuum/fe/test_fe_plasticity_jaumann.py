@@ -16,11 +16,11 @@ REF = json.loads((Path(__file__).resolve().parents[3] / "data/reference/book-9.f
 Y = REF["yield_strength"]["value"]
 
 
-def pull(rule, yield_strength, strain_end=0.04, quadrature="full"):
+def pull(rule, yield_stress, strain_end=0.04, quadrature="full"):
     """Slow homogeneous uniaxial tension of a short free-sided bar; returns (strain, centre sigma_xx) samples."""
     mesh = rectangle([-1, -0.25], [1, 0.25], 8, 2)
     left, right = end_nodes(mesh.p.T, 1e-6)
-    material = Material(yield_strength=yield_strength, rule=rule, jaumann=True,
+    material = Material(yield_stress=yield_stress, rule=rule, jaumann=True,
                         hourglass=0.1 if quadrature == "reduced" else 0.0)
     body = Body(discretise(mesh, quadrature), material, courant=0.8,
                 end_velocity=EndVelocity(left, right, 1e-3, 2.0))
