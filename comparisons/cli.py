@@ -23,7 +23,7 @@ def cmd_run(args) -> int:
 
     scene = load_scene(args.scene, args.set or [])
     _threads(args.threads)
-    out = Path(args.out or Path("runs") / Path(args.scene).stem)
+    out = Path(args.out or Path("runs") / Path(scene.path).stem)
     module = solver_module(scene.solver)
     result = module.run(scene, out_dir=out, progress=not args.quiet)
     rows = module.table(result) if hasattr(module, "table") else [
@@ -61,9 +61,8 @@ def cmd_bench(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    from comparisons.figures import FIGURES, figure_function
-    from comparisons.report import markdown_table, write_json
-    from spam.core.result import provenance
+    from comparisons.figures import FIGURES, make
+    from comparisons.report import markdown_table
 
     if args.list or not args.figure:
         for name, (_, doc) in sorted(FIGURES.items()):
@@ -74,9 +73,7 @@ def cmd_reproduce(args) -> int:
     for name in names:
         out = Path(args.out or "runs") / f"reproduce-{name}" if args.figure == "all" else \
             Path(args.out or Path("runs") / f"reproduce-{name}")
-        out.mkdir(parents=True, exist_ok=True)
-        entries = figure_function(name)(out, quick=args.quick)
-        write_json(out / "summary.json", {"figure": name, "provenance": provenance(), "quantities": entries})
+        entries = make(name, out, args.quick)
         print(f"\n{name}: {FIGURES[name][1]}")
         print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
         print(f"wrote {out / 'summary.json'}")
@@ -128,7 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run one scene file with its solver",
                        description="Run SCENE.toml with the solver it names; write DIR/result.json and field files.")
-    r.add_argument("scene", help="scene file (TOML), for example data/scenes/book-5.9-periodic-shear-flow.toml")
+    r.add_argument("scene", help="scene file (TOML) or the name of one in data/scenes/, for example "
+                                 "book-5.9-periodic-shear-flow")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, validated like the file (repeatable), e.g. --set resolution.h=2.5")
     r.add_argument("--out", metavar="DIR", help="output folder (default runs/<scene name>)")
@@ -139,7 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("scene", help="validate a scene and print it, or list a solver's keys",
                        description="Validate SCENE.toml (with overrides) and print the typed values, "
                                    "or with --keys SOLVER list every key that solver accepts.")
-    s.add_argument("scene", nargs="?", help="scene file to validate")
+    s.add_argument("scene", nargs="?", help="scene file, or the name of one in data/scenes/, to validate")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key (repeatable)")
     s.add_argument("--keys", metavar="SOLVER", help="list the keys of a solver: spam, md, fd, fd1d or fe")
     s.set_defaults(func=cmd_scene)

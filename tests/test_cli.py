@@ -123,3 +123,8 @@ def test_compare_penetration_writes_rows_and_rejects_a_bad_particle_key(tmp_path
     assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out),
                  "--spam-set", "effects.plasticity.yield_stress=-1"]) == 2
     assert "effects.plasticity.yield_stress" in capsys.readouterr().err
+
+
+def test_a_scene_by_name(capsys):
+    assert main(["scene", "book-1.9-molecular-dynamics", "--set", "time.t_end=0.2"]) == 0
+    assert json.loads(capsys.readouterr().out)["time"]["t_end"] == 0.2

@@ -1,12 +1,14 @@
-"""Registry of the book's figures that `spamcv reproduce` can make.
+"""The book's figures that `spamcv reproduce` can make, all in this package.
 
-Each entry names a function `make(out_dir: Path, quick: bool) -> list[dict]` that writes PNGs and the CSV
-behind each into out_dir and returns the book comparisons as `report.book_entry` dicts.
+Each entry names a function `(out_dir: Path, quick: bool) -> list[dict]` that draws its PNGs with the CSV behind
+each (`comparisons.figures.plot`) and returns the book comparisons as `report.book_entry` dicts; `make` runs one
+and writes its summary.json.
 """
 
 from __future__ import annotations
 
 import importlib
+from pathlib import Path
 
 #: figure name -> ("module:function", one-line description); add a line per figure
 FIGURES: dict[str, tuple[str, str]] = {
@@ -41,3 +43,16 @@ def figure_function(name: str):
         raise KeyError(f"unknown figure {name!r}; known figures: {known}")
     module, func = FIGURES[name][0].split(":")
     return getattr(importlib.import_module(module), func)
+
+
+def make(name: str, out: Path, quick: bool) -> list[dict]:
+    """Make figure `name` in `out`: its PNGs and CSVs, and summary.json listing every quantity compared with the
+    book as {name, book, ours, relative_difference} with the provenance."""
+    from comparisons.report import write_json
+    from spam.core.result import provenance
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    entries = figure_function(name)(out, quick=quick)
+    write_json(out / "summary.json", {"figure": name, "provenance": provenance(), "quantities": entries})
+    return entries

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from comparisons.figures.plot import curves
 from comparisons.report import book_entry, write_csv
 from comparisons.solvers import load_scene
 from spam.core.paths import REFERENCE, SCENES
@@ -21,26 +22,6 @@ def _run(scene_name: str, out_dir: Path, overrides: list[str]):
 
     scene = load_scene(SCENES / scene_name, overrides)
     return solver.run(scene, out_dir=out_dir, progress=False)
-
-
-def _plot(path, curves, xlabel, ylabel, title, hline=None):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for x, y, label in curves:
-        ax.plot(x, y, label=label)
-    if hline is not None:
-        ax.axhline(hline[0], color="k", ls=":", lw=1, label=hline[1])
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _copy_renders(result, out_dir: Path, prefix: str):
@@ -60,15 +41,14 @@ def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
     result = _run("book-9.2-fe-tension.toml", out_dir / "run", overrides)
     s = {k: result.array(k) for k in ("time", "strain", "centre_stress", "engineering_stress", "neck_width",
                                       "eroded_mass", "plastic_strain_max", "energy_error")}
-    rows = [dict(zip(s, values)) for values in zip(*s.values())]
-    write_csv(out_dir / "fig9.1_stress_strain.csv", rows)
     Y = BOOK["yield_strength"]["value"]
-    _plot(out_dir / "fig9.1_stress_strain.png",
-          [(s["strain"], s["centre_stress"], "centre section mean sigma_xx"),
-           (s["strain"], s["engineering_stress"], "end force / initial centre width")],
-          "overall strain dL/L", "stress", "Fig. 9.1 tension test (FE, plane strain)", (Y, "Y = 0.025 (book)"))
-    _plot(out_dir / "fig9.1_neck_width.png", [(s["strain"], s["neck_width"], "centre width")],
-          "overall strain dL/L", "width at x = 0", "Fig. 9.1 neck width")
+    curves(out_dir / "fig9.1_stress_strain.png",
+           {"centre section mean sigma_xx": (s["strain"], s["centre_stress"]),
+            "end force / initial centre width": (s["strain"], s["engineering_stress"])},
+           "overall strain dL/L", "stress", "Fig. 9.1 tension test (FE, plane strain)",
+           rows=[dict(zip(s, values)) for values in zip(*s.values())], marks={"Y = 0.025 (book)": Y})
+    curves(out_dir / "fig9.1_neck_width.png", {"centre width": (s["strain"], s["neck_width"])},
+           "overall strain dL/L", "width at x = 0", "Fig. 9.1 neck width")
     _copy_renders(result, out_dir, "fig9.1_plastic_strain")
     onset = float(s["strain"][np.argmax(s["plastic_strain_max"] > 1e-4)])
     elastic = s["strain"] < 0.5 * BOOK["yield_onset_strain"]["value"]
@@ -129,9 +109,8 @@ def figure_9_7(out_dir: Path, quick: bool) -> list[dict]:
         for t, vy, d, m in zip(r.array("time"), r.array("ball_vy"), r.array("deflection"), r.array("eroded_mass")):
             rows.append({"run": name, "time": t, "ball_vy": vy, "deflection": d, "eroded_mass": m})
         _copy_renders(r, out_dir, f"fig9.7_{name}")
-    write_csv(out_dir / "fig9.7_ball_velocity.csv", rows)
-    _plot(out_dir / "fig9.7_ball_velocity.png", [(r.array("time"), -r.array("ball_vy"), n) for n, r in runs.items()],
-          "time", "ball speed", "Fig. 9.7 ball velocity history (FE)")
+    curves(out_dir / "fig9.7_ball_velocity.png", {n: (r.array("time"), -r.array("ball_vy")) for n, r in runs.items()},
+           "time", "ball speed", "Fig. 9.7 ball velocity history (FE)", rows=rows)
     dent, hole = runs["v0.25_eps1"].final, runs["v0.50_eps1"].final
     entries = [
         book_entry("v = 0.25 perforates (0/1)", 0.0, dent["perforated"]),

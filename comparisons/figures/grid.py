@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.report import book_entry, write_csv
+from comparisons.figures.plot import curves
+from comparisons.report import book_entry
 from comparisons.solvers import load_scene
 from continuum.fd import solver
-from continuum.fd.plots import plot_fields, plot_history
+from continuum.fd.plots import plot_fields
 from spam.core.paths import REFERENCE, SCENES
 NAN = float("nan")
 
@@ -61,14 +62,14 @@ def _case_entries(label: str, result, book_ke: float) -> list[dict]:
 
 
 def _history(results: dict, out_dir: Path, name: str, book: dict):
-    curves, rows = {}, []
+    lines, rows = {}, []
     for label, r in results.items():
         t, ke = r.array("time"), r.array("kinetic_energy")
-        curves[label] = (t, ke)
+        lines[label] = (t, ke)
         rows += [{"case": label, "time": a, "kinetic_energy": b, "nusselt_bottom": c, "nusselt_top": d}
                  for a, b, c, d in zip(t, ke, r.array("nusselt_bottom"), r.array("nusselt_top"))]
-    plot_history(curves, out_dir / f"{name}_kinetic_energy.png", book=book)
-    write_csv(out_dir / f"{name}_kinetic_energy.csv", rows)
+    curves(out_dir / f"{name}_kinetic_energy.png", lines, "t", "kinetic energy", rows=rows, size=(7, 4),
+           marks={f"book: {label} = {value:g}": value for label, value in book.items()}, legend={"fontsize": 8})
 
 
 def figure_2_10(out_dir: Path, quick: bool) -> list[dict]:

@@ -8,33 +8,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from comparisons.report import book_entry, write_csv  # noqa: E402
-from comparisons.solvers import load_scene  # noqa: E402
-from spam import md, solver  # noqa: E402
-from spam.core.paths import SCENES  # noqa: E402
-from spam.kernels import Kernel  # noqa: E402
-from spam.profiles import density_profile  # noqa: E402
+from comparisons.figures.plot import curves, plt, save
+from comparisons.report import book_entry
+from comparisons.solvers import load_scene
+from spam import md, solver
+from spam.core.paths import SCENES
+from spam.kernels import Kernel
+from spam.profiles import density_profile
 
 
 def _run(name, overrides, out: Path, module=solver):
     return module.run(load_scene(SCENES / name, overrides), out_dir=out / Path(name).stem, progress=True)
-
-
-def _plot(path, x, ys: dict, xlabel, ylabel, title):
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for label, (y, style) in ys.items():
-        ax.plot(x, y, style, label=label)
-    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def figure_1_7(out: Path, quick: bool) -> list[dict]:
@@ -43,9 +29,9 @@ def figure_1_7(out: Path, quick: bool) -> list[dict]:
     r = _run("book-1.9-molecular-dynamics.toml", ["output.every=10"] + (["time.t_end=3.0"] if quick else []), out,
              module=md)
     t, E, K = (np.array(r.series[k]) for k in ("time", "total_energy", "kinetic_energy"))
-    write_csv(out / "fig1.7-energy.csv", [{"time": a, "total_energy": b, "kinetic_energy": c} for a, b, c in zip(t, E, K)])
-    _plot(out / "fig1.7-energy.png", t, {"total": (E, "-"), "kinetic": (K, "--")}, "t", "energy",
-          "Book 1.9: 16-particle MD, RK4, dt = 0.002")
+    curves(out / "fig1.7-energy.png", {"total": (t, E, "-"), "kinetic": (t, K, "--")}, "t", "energy",
+           "Book 1.9: 16-particle MD, RK4, dt = 0.002",
+           rows=[{"time": a, "total_energy": b, "kinetic_energy": c} for a, b, c in zip(t, E, K)])
     return [book_entry(f"total energy at t = {t[-1]:.3g}", 16.0, E[-1], "RK4 keeps five digits to t = 12 (book 1.9)")]
 
 
@@ -63,9 +49,9 @@ def figure_3_7(out: Path, quick: bool) -> list[dict]:
             rho = density_profile(r.snapshot_arrays()["x"][:, 1], y, width=n, mirror_at=0.0)
             theory = np.clip(2 * (1 - y / n), 0, None)
             tag = f"fig3.7-N{int(n * n)}-{label.replace(' ', '_')}"
-            write_csv(out / f"{tag}.csv", [{"y": a, "rho": b, "theory": c} for a, b, c in zip(y, rho, theory)])
-            _plot(out / f"{tag}.png", y, {"SPAM": (rho, "-"), "2 (1 - y/n)": (theory, "--")}, "y", "density",
-                  f"Book 3.14, N = {int(n * n)}, {label}")
+            curves(out / f"{tag}.png", {"SPAM": (y, rho, "-"), "2 (1 - y/n)": (y, theory, "--")}, "y", "density",
+                   f"Book 3.14, N = {int(n * n)}, {label}",
+                   rows=[{"y": a, "rho": b, "theory": c} for a, b, c in zip(y, rho, theory)])
             mid = np.argmin(np.abs(y - 0.5 * n))
             entries.append(book_entry(f"rho(n/2), N = {int(n * n)}, {label}", 1.0, rho[mid]))
             entries.append(book_entry(f"rho(0.05 n), N = {int(n * n)}, {label}", 1.9,
@@ -85,9 +71,8 @@ def figure_3_8(out: Path, quick: bool) -> list[dict]:
     y = np.arange(0.0, 2.0 * n, 0.5)
     rho = density_profile(r.snapshot_arrays()["x"][:, 1], y, width=n, mirror_at=0.0)
     theory = np.exp(-y / n)
-    write_csv(out / "fig3.8-profile.csv", [{"y": a, "rho": b, "theory": c} for a, b, c in zip(y, rho, theory)])
-    _plot(out / "fig3.8-profile.png", y, {"SPAM": (rho, "-"), "exp(-y/n)": (theory, "--")}, "y", "density",
-          f"Book 3.15, N = {int(n * n)}")
+    curves(out / "fig3.8-profile.png", {"SPAM": (y, rho, "-"), "exp(-y/n)": (y, theory, "--")}, "y", "density",
+           f"Book 3.15, N = {int(n * n)}", rows=[{"y": a, "rho": b, "theory": c} for a, b, c in zip(y, rho, theory)])
     fit = (y >= 4.0) & (y <= 1.5 * n)
     slope = np.polyfit(y[fit], np.log(rho[fit]), 1)[0]
     return [book_entry("d ln rho / d y", -1.0 / n, slope)]
@@ -102,17 +87,14 @@ def figure_5_9(out: Path, quick: bool) -> list[dict]:
     t = np.array(r.series["time"])
     e = (np.array(r.series["kinetic_energy"]) + np.array(r.series["internal_energy"]) - n * w0 / 2) / n
     stress = -np.array(r.series["P_xy"])
-    write_csv(out / "fig5.9.csv", [{"time": a, "shear_stress": b, "energy_per_particle": c}
-                                   for a, b, c in zip(t, stress, e)])
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.5))
     a1.plot(t, stress)
     a1.set(xlabel="t", ylabel="-P_xy", title="shear stress")
     a2.plot(t, e)
     a2.set(xlabel="t", ylabel="energy per particle", title="energy")
     fig.suptitle("Book 5.9: N = 2304, strain rate 0.05")
-    fig.tight_layout()
-    fig.savefig(out / "fig5.9.png", dpi=120)
-    plt.close(fig)
+    save(fig, out / "fig5.9.png", [{"time": a, "shear_stress": b, "energy_per_particle": c}
+                                   for a, b, c in zip(t, stress, e)])
     entries = [book_entry("energy per particle at t = 0", 0.5, e[0])]
     early = (t >= 10) & (t <= 30)
     entries.append(book_entry("shear stress at the start (t = 10-30)", 0.025, stress[early].mean()))
@@ -130,19 +112,15 @@ def figure_8_3(out: Path, quick: bool) -> list[dict]:
     seeds = [2.0 ** 4 / 1e6] if quick else [2.0 ** n / 1e6 for n in range(1, 9)]
     runs = [stability.run("none", s, progress=True) for s in seeds]
     runs += [stability.run(name, 1.6e-5, progress=True) for name in stability.REMEDIES if name != "none"]
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    rows = []
+    lines, rows = {}, []
     for r in runs:
         label = f"seed {r['seed']:.1e}" if r["remedy"] == "none" else f"{r['remedy']} (seed {r['seed']:.1e})"
-        ax.semilogy(r["time"], r["kinetic_energy"], "-" if r["remedy"] == "none" else "--", label=label)
+        lines[label] = (r["time"], r["kinetic_energy"], "-" if r["remedy"] == "none" else "--")
         rows += [{"remedy": r["remedy"], "seed": r["seed"], "time": t, "kinetic_energy": k}
                  for t, k in zip(r["time"], r["kinetic_energy"])]
-    ax.set(xlabel="t", ylabel="kinetic energy", title="Book Fig. 8.3: tensile instability, 1 % biaxial tension")
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(out / "fig8.3-kinetic-energy.png", dpi=120)
-    plt.close(fig)
-    write_csv(out / "fig8.3-kinetic-energy.csv", rows)
+    curves(out / "fig8.3-kinetic-energy.png", lines, "t", "kinetic energy",
+           "Book Fig. 8.3: tensile instability, 1 % biaxial tension", rows=rows, log=True, size=(7, 4.5),
+           legend={"fontsize": 7, "ncol": 2})
     rates = [r["growth_rate"] for r in runs if r["remedy"] == "none"]
     entries = [book_entry("growth rate without a remedy (mean over seeds)", 0.14, float(np.mean(rates)),
                           "book: of the order of the Einstein frequency; SPEC B.22.3 measured 0.13-0.15")]

@@ -10,14 +10,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from comparisons import rayleigh_benard as rb  # noqa: E402
-from comparisons.report import book_entry, write_csv  # noqa: E402
+from comparisons import rayleigh_benard as rb
+from comparisons.figures.plot import plt, save
+from comparisons.report import book_entry, write_csv
 
 MIRRORS = ("static", "dynamic")
 
@@ -53,10 +50,7 @@ def figure_5_12(out: Path, quick: bool) -> list[dict]:
     ax.set_xlim(0, report["t_book"])
     ax.set(xlabel="time", ylabel="kinetic energy", title="Book Fig. 5.12: Rayleigh-Benard kinetic energy, Ra = 40 000")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "fig5.12-kinetic-energy.png", dpi=120)
-    plt.close(fig)
-    write_csv(out / "fig5.12-kinetic-energy.csv", rows)
+    save(fig, out / "fig5.12-kinetic-energy.png", rows)
     spam = _spam_rows(report)
     ke_grid = report["grid"]["ke_book"]
     apart = abs(spam["static"]["ke_book"] - spam["dynamic"]["ke_book"]) / ke_grid
@@ -98,9 +92,7 @@ def figure_5_10(out: Path, quick: bool) -> list[dict]:
         write_csv(out / f"fig5.10-{walls}.csv", [{"x": a, "y": b, "vx": c, "vy": d} for (a, b), (c, d) in zip(x, v)])
         entries.append(book_entry(f"{walls} mirror: velocity L2 error against the grid", float("nan"),
                                   spam[walls]["velocity_l2"], "book: two rolls, similar for both mirrors"))
-    fig.tight_layout()
-    fig.savefig(out / "fig5.10-particles.png", dpi=120)
-    plt.close(fig)
+    save(fig, out / "fig5.10-particles.png")
     return entries
 
 
@@ -141,7 +133,5 @@ def figure_5_11(out: Path, quick: bool) -> list[dict]:
     axes[0].set_ylabel("y (wall at 0)")
     fig.colorbar(sc, ax=axes, label="temperature", shrink=0.8)
     fig.suptitle("Book Fig. 5.11: boundary constructions at a hot wall (T_wall = 1.5)")
-    fig.savefig(out / "fig5.11-boundaries.png", dpi=120)
-    plt.close(fig)
-    write_csv(out / "fig5.11-boundaries.csv", rows)
+    save(fig, out / "fig5.11-boundaries.png", rows, tight=False)
     return entries

@@ -10,15 +10,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from comparisons.figures.plot import plt, save
+from comparisons.report import book_entry, write_csv
+from comparisons.solids import ball_through, neck_position
+from spam.core.paths import SCENES
 
-from comparisons.report import book_entry, write_csv  # noqa: E402
-from comparisons.solids import ball_through, neck_position  # noqa: E402
-from spam.core.paths import SCENES  # noqa: E402
 #: tension load time of the figures: the book's 20 000 costs hours here (see README), 2000 is still quasi-static
 #: (about 25 sound crossings of the bar); --quick uses 300
 T_LOAD, T_LOAD_QUICK = 2000.0, 300.0
@@ -51,9 +49,7 @@ def _panels(path: Path, panels, title: str, ball_radius=None, columns: int = 1):
     for ax in axes.ravel()[len(panels):]:
         ax.axis("off")
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save(fig, path, dpi=130)
     for i, (label, x, ball) in enumerate(panels):
         write_csv(path.with_name(f"{path.stem}_panel{i}.csv"), [{"x": a, "y": b} for a, b in x[:, :2]])
 

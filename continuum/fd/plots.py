@@ -1,4 +1,4 @@
-"""PNG pictures of Rayleigh-Benard states: temperature with velocity streamlines (Fig. 2.10), kinetic-energy history."""
+"""PNG picture of a Rayleigh-Benard state: temperature with velocity streamlines (Fig. 2.10)."""
 
 from __future__ import annotations
 
@@ -28,22 +28,6 @@ def plot_fields(model, y, path, title: str = ""):
     ax.set_ylabel("y")
     ax.set_title(title)
     fig.colorbar(im, ax=ax, label="T", shrink=0.7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-
-
-def plot_history(curves: dict, path, ylabel: str = "kinetic energy", book: dict | None = None):
-    """Time series curves {label: (t, q)}, with horizontal lines for the book's values {label: value}."""
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for label, (t, q) in curves.items():
-        ax.plot(t, q, label=label)
-    for label, value in (book or {}).items():
-        ax.axhline(value, ls="--", color="gray", lw=0.8)
-        ax.text(0.0, value, f" book: {label} = {value:g}", va="bottom", fontsize=8, color="gray")
-    ax.set_xlabel("t")
-    ax.set_ylabel(ylabel)
-    ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
