@@ -381,10 +381,7 @@ def fits(rows: list[dict], problem: str) -> list[dict]:
 
 def plots(out: Path, problem: str, rows: list[dict], curves: dict):
     """The response curves of every run on one plot, and the error against wall time."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from comparisons.figures.plot import plt, save
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
     for tag, c in curves.items():
@@ -401,6 +398,4 @@ def plots(out: Path, problem: str, rows: list[dict], curves: dict):
         b.loglog([w], [max(e, 1e-12)], "o")
         b.annotate(label, (w, max(e, 1e-12)))
     b.set(xlabel="wall time [s]", ylabel=f"|{q} SPAM - FE|", title="error against cost")
-    fig.tight_layout()
-    fig.savefig(out / f"compare-{problem}.png", dpi=120)
-    plt.close(fig)
+    save(fig, out / f"compare-{problem}.png")

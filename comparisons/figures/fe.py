@@ -17,10 +17,10 @@ from spam.core.paths import REFERENCE, SCENES
 BOOK = json.loads((REFERENCE / "book-9.fe-solids.json").read_text())
 
 
-def _run(scene_name: str, out_dir: Path, overrides: list[str]):
+def _run(scene_name: str, out_dir: Path, changes: dict):
     from continuum.fe import solver
 
-    scene = load_scene(SCENES / scene_name, overrides)
+    scene = load_scene(SCENES / scene_name, changes)
     return solver.run(scene, out_dir=out_dir, progress=False)
 
 
@@ -34,11 +34,11 @@ def _copy_renders(result, out_dir: Path, prefix: str):
 def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
     """Tapered bar pulled to strain 0.10: stress-strain at the centre, neck width, yield onset, void formation."""
     # snapshots = 3 puts renders at overall strains 0.025, 0.05, 0.075 (and 0.10 at the end), as in Fig. 9.1
-    overrides = ["output.snapshots=3", "output.render=true"]
+    changes = {"output.snapshots": 3, "output.render": True}
     if quick:  # ten times faster pull (still ~100 sound traversals) on a 48 x 12 mesh
-        overrides += ["resolution.nx=48", "resolution.ny=12", "time.t_end=6400.0", "boundaries.end_speed=7.5e-4",
-                      "boundaries.ramp_time=64.0"]
-    result = _run("book-9.2-fe-tension.toml", out_dir / "run", overrides)
+        changes.update({"resolution.nx": 48, "resolution.ny": 12, "time.t_end": 6400.0,
+                        "boundaries.end_speed": 7.5e-4, "boundaries.ramp_time": 64.0})
+    result = _run("book-9.2-fe-tension.toml", out_dir / "run", changes)
     s = {k: result.array(k) for k in ("time", "strain", "centre_stress", "engineering_stress", "neck_width",
                                       "eroded_mass", "plastic_strain_max", "energy_error")}
     Y = BOOK["yield_strength"]["value"]
@@ -73,13 +73,13 @@ def figure_9_1(out_dir: Path, quick: bool) -> list[dict]:
     ]
 
 
-def penetration(out_dir: Path, speed: float, quick: bool, extra=(), snapshots: int = 2, render: bool = True):
-    """One penetration run at ball speed `speed`; the result object."""
-    overrides = [f"projectile.velocity=[0.0, {-speed}]", "time.t_end=200.0", f"output.snapshots={snapshots}",
-                 f"output.render={'true' if render else 'false'}", *extra]
+def penetration(out_dir: Path, speed: float, quick: bool, extra=None, snapshots: int = 2, render: bool = True):
+    """One penetration run at ball speed `speed` (`extra`: more scene changes); the result object."""
+    changes = {"projectile.velocity": [0.0, -speed], "time.t_end": 200.0, "output.snapshots": snapshots,
+               "output.render": render, **(extra or {})}
     if quick:
-        overrides += ["resolution.nx=120", "resolution.ny=12"]
-    return _run("book-9.10-fe-penetration.toml", out_dir, overrides)
+        changes.update({"resolution.nx": 120, "resolution.ny": 12})
+    return _run("book-9.10-fe-penetration.toml", out_dir, changes)
 
 
 def perforation_threshold(out_dir: Path, quick: bool, low=0.25, high=0.5, tolerance=0.01):
@@ -102,7 +102,7 @@ def figure_9_7(out_dir: Path, quick: bool) -> list[dict]:
         "v0.25_eps1": penetration(out_dir / "v0.25_eps1", ref["dent"], quick),
         "v0.50_eps1": penetration(out_dir / "v0.50_eps1", ref["perforation"], quick),
         "v0.50_eps2": penetration(out_dir / "v0.50_eps2", ref["perforation"], quick,
-                                  extra=["effects.tensile_failure.plastic_strain=2.0"]),
+                                  extra={"effects.tensile_failure.plastic_strain": 2.0}),
     }
     rows = []
     for name, r in runs.items():

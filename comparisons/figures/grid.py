@@ -40,11 +40,8 @@ def _converged() -> dict:
     return json.loads(path.read_text()) if path.is_file() else {}
 
 
-def _run_case(stem: str, out_dir: Path, quick: bool, overrides=()):
-    over = list(overrides)
-    if quick:
-        over += ["resolution.nx=40", "resolution.ny=20"]
-    scene = load_scene(SCENES / f"{stem}.toml", over)
+def _run_case(stem: str, out_dir: Path, quick: bool):
+    scene = load_scene(SCENES / f"{stem}.toml", {"resolution.nx": 40, "resolution.ny": 20} if quick else {})
     return solver.run(scene, out_dir=out_dir / stem, progress=False)
 
 

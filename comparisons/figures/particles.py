@@ -19,14 +19,14 @@ from spam.kernels import Kernel
 from spam.profiles import density_profile
 
 
-def _run(name, overrides, out: Path, module=solver):
-    return module.run(load_scene(SCENES / name, overrides), out_dir=out / Path(name).stem, progress=True)
+def _run(name, changes: dict, out: Path, module=solver):
+    return module.run(load_scene(SCENES / name, changes), out_dir=out / Path(name).stem, progress=True)
 
 
 def figure_1_7(out: Path, quick: bool) -> list[dict]:
     """Energy history of the 16-particle molecular dynamics with RK4, dt = 0.002, to t = 12 [book 1.9];
     quick: to t = 3."""
-    r = _run("book-1.9-molecular-dynamics.toml", ["output.every=10"] + (["time.t_end=3.0"] if quick else []), out,
+    r = _run("book-1.9-molecular-dynamics.toml", {"output.every": 10, **({"time.t_end": 3.0} if quick else {})}, out,
              module=md)
     t, E, K = (np.array(r.series[k]) for k in ("time", "total_energy", "kinetic_energy"))
     curves(out / "fig1.7-energy.png", {"total": (t, E, "-"), "kinetic": (t, K, "--")}, "t", "energy",
@@ -38,13 +38,13 @@ def figure_1_7(out: Path, quick: bool) -> list[dict]:
 def figure_3_7(out: Path, quick: bool) -> list[dict]:
     """Density profile of the adiabatic atmosphere, N = 400 (and 1600 unless quick) [book 3.14]."""
     entries = []
-    fast = ["time.dt=0.1", "time.steps=6000", "effects.damping.tau=30.0"]
+    fast = {"time.dt": 0.1, "time.steps": 6000, "effects.damping.tau": 30.0}
     cases = [("book-3.14-adiabatic-atmosphere.toml", 20.0)]
     if not quick:
         cases.append(("book-3.14-adiabatic-atmosphere-1600.toml", 40.0))
     for name, n in cases:
-        for label, extra in (("printed core", []), ("sigma = 0.8", ["effects.core.sigma=0.8"])):
-            r = _run(name, fast + extra, out / label.replace(" ", "_"))
+        for label, extra in (("printed core", {}), ("sigma = 0.8", {"effects.core.sigma": 0.8})):
+            r = _run(name, {**fast, **extra}, out / label.replace(" ", "_"))
             y = np.arange(0.0, 1.1 * n, 0.5)
             rho = density_profile(r.snapshot_arrays()["x"][:, 1], y, width=n, mirror_at=0.0)
             theory = np.clip(2 * (1 - y / n), 0, None)
@@ -63,10 +63,10 @@ def figure_3_7(out: Path, quick: bool) -> list[dict]:
 
 def figure_3_8(out: Path, quick: bool) -> list[dict]:
     """Density profile of the isothermal atmosphere [book 3.15]; quick: N = 400 with g = 1/20."""
-    fast = ["time.dt=0.05", "time.t_end=400.0", "effects.damping.tau=20.0", "output.every=200"]
+    fast = {"time.dt": 0.05, "time.t_end": 400.0, "effects.damping.tau": 20.0, "output.every": 200}
     n = 20.0 if quick else 40.0
     if quick:
-        fast += ["initial.N=400", "domain.upper=[20.0, 40.0]", "effects.gravity.g=[0.0, -0.05]"]
+        fast.update({"initial.N": 400, "domain.upper": [20.0, 40.0], "effects.gravity.g": [0.0, -0.05]})
     r = _run("book-3.15-isothermal-atmosphere.toml", fast, out)
     y = np.arange(0.0, 2.0 * n, 0.5)
     rho = density_profile(r.snapshot_arrays()["x"][:, 1], y, width=n, mirror_at=0.0)
@@ -80,8 +80,7 @@ def figure_3_8(out: Path, quick: bool) -> list[dict]:
 
 def figure_5_9(out: Path, quick: bool) -> list[dict]:
     """Shear stress and energy per particle of the sheared Lucy fluid, N = 2304, strain rate 0.05 [book 5.9]."""
-    r = _run("book-5.9-periodic-shear-flow.toml", ["time.t_end=30.0" if quick else "time.t_end=130.0",
-                                                   "output.every=10"], out)
+    r = _run("book-5.9-periodic-shear-flow.toml", {"time.t_end": 30.0 if quick else 130.0, "output.every": 10}, out)
     n = r.resolution["N"]
     w0 = Kernel("lucy", 2, 3.0).w0
     t = np.array(r.series["time"])

@@ -22,10 +22,10 @@ from spam.core.paths import SCENES
 T_LOAD, T_LOAD_QUICK = 2000.0, 300.0
 
 
-def _run(scene_file: str, out: Path, overrides):
+def _run(scene_file: str, out: Path, changes: dict):
     from comparisons.solvers import load_scene, solver_module
 
-    scene = load_scene(SCENES / scene_file, overrides)
+    scene = load_scene(SCENES / scene_file, changes)
     return scene, solver_module(scene.solver).run(scene, out_dir=out, progress=True)
 
 
@@ -77,9 +77,9 @@ def figure_9_3(out: Path, quick: bool) -> list[dict]:
     base = load_scene(SCENES / "book-9.3-md-tension.toml")
     t_max, t_end = base.effects.body_force_windows.t_max / scale, base.time.t_end / scale
     steps = int(round(t_end / base.time.dt))
-    scene, result = _run("book-9.3-md-tension.toml", out / "run", [
-        f"effects.body_force_windows.t_max={t_max}", f"time.t_end={t_end}", f"output.snapshots={steps // 128}",
-        f"output.every={max(1, steps // 400)}"])
+    scene, result = _run("book-9.3-md-tension.toml", out / "run", {
+        "effects.body_force_windows.t_max": t_max, "time.t_end": t_end, "output.snapshots": steps // 128,
+        "output.every": max(1, steps // 400)})
     x0 = result.snapshot_arrays(0)["y"][:, :2]
     length0, width0 = np.ptp(x0[:, 0]) + 1.0, np.ptp(x0[:, 1]) + np.sqrt(3.0) / 2.0
     windows = result.rates.windows
@@ -113,9 +113,9 @@ def _tension(out: Path, quick: bool, scene_file: str, name: str, book_text: str)
     t_load = T_LOAD_QUICK if quick else T_LOAD
     t_end = 1.25 * t_load
     steps = int(round(t_end / load_scene(SCENES / scene_file).time.dt))
-    scene, result = _run(scene_file, out / "run", [f"effects.body_force_windows.t_max={t_load}",
-                                                    f"time.t_end={t_end}", f"output.snapshots={steps // 12}",
-                                                    f"output.every={max(1, steps // 400)}"])
+    scene, result = _run(scene_file, out / "run", {"effects.body_force_windows.t_max": t_load, "time.t_end": t_end,
+                                                    "output.snapshots": steps // 12,
+                                                    "output.every": max(1, steps // 400)})
     x0 = result.snapshot_arrays(0)["y"][:, :2]
     times = np.linspace(0.0, t_end, 4)[1:]
     panels = []
@@ -176,7 +176,7 @@ def far_row_opening(x0, x, direction: float) -> float:
     return _largest_gap(x[far])
 
 
-def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float, extra=(),
+def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float, extra=None,
                  labels=None) -> tuple[list, list]:
     """One run per speed; the panel at 4 plate thicknesses / speed after first contact (book 9.11), the outcome at
     twice that time (the ball has then left, or stays); (panels, rows)."""
@@ -187,11 +187,10 @@ def _penetration(out: Path, scene_file: str, name: str, speeds, thickness: float
     for k, v in enumerate(speeds):
         t_snap = 4.0 * thickness / v
         steps = int(round(2.0 * t_snap / dt))
-        overrides = [f"projectile.velocity=[0.0, {-v}]", f"time.t_end={2.0 * t_snap}",
-                     f"output.snapshots={steps // 2}", f"output.every={max(1, steps // 400)}",
-                     *(extra[k] if extra else ())]
+        changes = {"projectile.velocity": [0.0, -v], "time.t_end": 2.0 * t_snap, "output.snapshots": steps // 2,
+                   "output.every": max(1, steps // 400), **(extra[k] if extra else {})}
         tag = labels[k] if labels else f"v{v:g}"
-        scene, result = _run(scene_file, out / tag, overrides)
+        scene, result = _run(scene_file, out / tag, changes)
         snap = _snapshot(result, t_snap)["y"]
         result_outcome = outcome(scene, result)
         x0, last = result.snapshot_arrays(0)["y"][:-1, :2], result.snapshot_arrays(-1)["y"][:-1, :2]
@@ -244,11 +243,11 @@ def figure_9_10(out: Path, quick: bool) -> list[dict]:
 
     base = load_scene(SCENES / "book-9.13-spam-penetration.toml")
     Y, st = base.effects.plasticity.yield_stress, base.effects.tensile_failure.stress
-    variants = [("scene", [])] if quick else [
-        ("scene", []), ("Y x 0.5", [f"effects.plasticity.yield_stress={Y / 2}"]),
-        ("Y x 2", [f"effects.plasticity.yield_stress={2 * Y}"]),
-        ("sigma_t x 0.5", [f"effects.tensile_failure.stress={st / 2}"]),
-        ("sigma_t x 2", [f"effects.tensile_failure.stress={2 * st}"])]
+    variants = [("scene", {})] if quick else [
+        ("scene", {}), ("Y x 0.5", {"effects.plasticity.yield_stress": Y / 2}),
+        ("Y x 2", {"effects.plasticity.yield_stress": 2 * Y}),
+        ("sigma_t x 0.5", {"effects.tensile_failure.stress": st / 2}),
+        ("sigma_t x 2", {"effects.tensile_failure.stress": 2 * st})]
     labels = [v[0] for v in variants]
     panels, rows = _penetration(out, "book-9.13-spam-penetration.toml", "fig9.10", [1.0] * len(variants), 24.0,
                                 extra=[v[1] for v in variants],
