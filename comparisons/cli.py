@@ -7,6 +7,9 @@ import os
 import sys
 from pathlib import Path
 
+from comparisons.verify.flows import FLOWS, WALL_RULES
+from spam.remedies import REMEDIES, remedy_settings
+
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkOSOpenGLRenderWindow")
 
 
@@ -99,7 +102,17 @@ def cmd_compare(args) -> int:
         t_book, grid_nx = args.t_end or (1000.0 if args.start_from == "grid" else 10000.0), args.grid or 100
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
-               progress=not args.quiet, T_floor=args.T_floor)
+               progress=not args.quiet, T_floor=args.T_floor, remedies=tuple(args.remedy))
+    return 0
+
+
+def cmd_verify(args) -> int:
+    from comparisons.verify.sweep import verify
+
+    _threads(args.threads)
+    out = Path(args.out or Path("runs") / ("verify-quick" if args.quick else "verify"))
+    verify(tuple(args.flows), tuple(args.remedy), tuple(args.paths), args.quick, args.walls, out,
+           progress=not args.quiet)
     return 0
 
 
@@ -116,6 +129,15 @@ def compare_solid(args) -> int:
                    args.t_end or None, out, progress=not args.quiet, threshold=args.threshold,
                    spam_set=tuple(args.spam_set))
     return 0
+
+
+def remedy(name: str) -> str:
+    """argparse type of --remedy: a scheme of spam/remedies.py, or several joined by '+'."""
+    try:
+        remedy_settings(name)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return name
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -194,6 +216,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "the N sweep with h/dx = 3 (N/5000)^(1/4), neighbours ~ N^(1/2) (default N)")
     c.add_argument("--walls", nargs="+", choices=["dynamic", "static", "fixed"], default=["dynamic"],
                    help="wall treatments of book Fig. 5.11 (default dynamic)")
+    c.add_argument("--remedy", nargs="+", type=remedy, default=["book"],
+                   help=f"rayleigh-benard: particle schemes against particle noise, {', '.join(REMEDIES)}, or "
+                        f"several joined by '+' (spam/remedies.py; default book)")
     c.add_argument("--sides", choices=["rigid", "periodic"], default="rigid",
                    help="side boundaries, the same for SPAM and grid (default rigid: no-slip insulated)")
     c.add_argument("--start-from", choices=["grid", "rest"], default="grid",
@@ -215,6 +240,27 @@ def build_parser() -> argparse.ArgumentParser:
                    help="re-evaluate the errors of the finished runs in --out with the current code (no new runs)")
     c.add_argument("--quiet", action="store_true", help="no progress bars")
     c.set_defaults(func=cmd_compare)
+
+    v = sub.add_parser("verify", help="verification flows of the SPAM fluid: errors, observed orders, cost",
+                       description="Run the SPAM fluid on flows with known solutions (decaying shear wave, heat "
+                                   "mode, sound wave, Couette and Poiseuille flow for every wall rule, the conducting "
+                                   "rest state of book 5.10) at three resolutions, at fixed h/dx and along the joint "
+                                   "limit, per particle scheme; print the error and observed-order tables and write "
+                                   "DIR/rows.csv, DIR/orders.csv, DIR/verify.json. Finished runs are kept in "
+                                   "DIR/rows.jsonl and not run again.")
+    v.add_argument("--flows", nargs="+", choices=list(FLOWS), default=list(FLOWS), help="flows (default all)")
+    v.add_argument("--remedy", nargs="+", type=remedy, default=["book", "recommended"],
+                   help=f"particle schemes, {', '.join(REMEDIES)}, or several joined by '+' (spam/remedies.py; "
+                        f"default book recommended)")
+    v.add_argument("--paths", nargs="+", choices=["fixed", "joint"], default=["fixed", "joint"],
+                   help="fixed h/dx = 3, or the joint limit h/dx = 3 (n/n_first)^(1/3) (default both)")
+    v.add_argument("--walls", nargs="+", choices=list(WALL_RULES), default=None,
+                   help="wall rules of the wall flows (default all: dynamic static fixed)")
+    v.add_argument("--quick", action="store_true", help="coarse resolutions (n = 16, 24, 32 or 12, 18, 24), what CI runs")
+    v.add_argument("--out", metavar="DIR", help="output folder (default runs/verify, runs/verify-quick)")
+    v.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    v.add_argument("--quiet", action="store_true", help="no progress bar")
+    v.set_defaults(func=cmd_verify)
 
     f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
                        description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "

@@ -34,7 +34,7 @@ M0 = 5000.0  # its mass (unit density)
 SWEEPS = {"N": dict(N=(1250, 5000, 20000), h=(3.0,)), "h": dict(N=(5000,), h=(2.0, 2.5, 3.0, 4.0)),
           "joint": dict(N=(1250, 5000, 20000), h=None)}
 JOINT_H = 3.0  # h/dx at N = 5000 on the joint path; h/dx grows like N^(1/4), neighbours like N^(1/2)
-COLUMNS = ("scene", "solver", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
+COLUMNS = ("scene", "solver", "remedy", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
            "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
            "ke_history_difference", "velocity_l2", "temperature_l2", "nusselt_bottom", "nusselt_top",
            "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
@@ -49,9 +49,11 @@ def box_height(N: int) -> int:
 
 
 def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid", dt: float = 0.2,
-               t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None):
+               t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None, remedy: str = "book"):
     """The book 5.10 scene scaled to N particles (book scaling, see the module docstring); `T_floor` bounds the
-    image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images)."""
+    image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images);
+    `remedy` names the particle scheme (spam/remedies.py)."""
+    from spam.remedies import remedy_overrides
     from spam.scene import load_scene
 
     if walls not in WALLS:
@@ -66,7 +68,8 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
     overrides = [f"domain.upper=[{2.0 * n}, {float(n)}]", f"initial.counts=[{2 * n}, {n}]", f"resolution.h={h_dx}",
                  f"effects.viscosity.nu={nu}", f"effects.heat_conduction.D_T={D}", f"effects.gravity.g=[0.0, {g}]",
                  f"time.dt={dt}", f"time.t_end={t_book * s}", f"output.every={max(1, int(round(every_book * s / dt)))}",
-                 "output.snapshots=0", f"scene.name=rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}"]
+                 "output.snapshots=0", f"scene.name=rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}-{remedy}"]
+    overrides += remedy_overrides(remedy, base.effects.keys())
     if sides == "periodic":
         overrides.append("boundaries.x=periodic")
     if T_floor is not None:
@@ -251,13 +254,13 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
 
 
 def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="grid", dt=0.2, t_book=1000.0,
-             out_dir=None, progress=True, T_floor=None) -> dict:
+             out_dir=None, progress=True, T_floor=None, remedy="book") -> dict:
     """One SPAM run against the grid: the row of the comparison table, plus its KE history (book units)."""
     from comparisons.report import git_revision
     from spam import solver
     from spam.diagnostics import energy_budget
 
-    scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book, T_floor=T_floor)
+    scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book, T_floor=T_floor, remedy=remedy)
     factory = from_grid(grid) if start == "grid" else solver.initial_state
     result = solver.run(scene, out_dir=out_dir, progress=progress, state_factory=factory)
     H = scene.domain.upper[1] - scene.domain.lower[1]
@@ -278,7 +281,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     walls_heat = 2.0 * scene.effects.heat_conduction.D_T * grid.final.get("delta_T", 1.0)
     converged = grid.converged.get("kinetic_energy", {}).get("extrapolated", float("nan"))
     row = {
-        "scene": scene.name, "solver": "spam", "walls": walls, "sides": grid.sides, "start": start,
+        "scene": scene.name, "solver": "spam", "remedy": remedy, "walls": walls, "sides": grid.sides, "start": start,
         "N": result.model.n_mobile, "h_dx": h_dx, "neighbours": float(np.mean(s["neighbours"])),
         "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": dt,
         # against the grid's KE at the same time (its steady value once it is steady, or when started from it)
@@ -303,7 +306,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
 
 
 def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference, start: str, dt: float,
-             message: str) -> dict:
+             message: str, remedy: str = "book") -> dict:
     """The row (and KE history to the failure) of a run that stopped on a numerical blow-up: its measures are NaN,
     `status` says where and when, and its last good state is in run_dir/fields."""
     from comparisons.report import git_revision
@@ -314,7 +317,8 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     t_b = np.asarray(s["time"]) * scale
     ke = np.asarray(s["kinetic"]) / s["mass"][-1] * M0
     row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
-           "solver": "spam", "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N), "h_dx": h_dx,
+           "solver": "spam", "remedy": remedy, "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N),
+           "h_dx": h_dx,
            "dt": dt, "t_book": float(t_b[-1]), "ke_book": float(ke[-1]), "wall_seconds": run["wall_seconds"],
            "status": f"blown-up: {message}", "git": git_revision()}
     return {"row": row, "t_book": t_b, "ke_book": ke}
@@ -475,7 +479,8 @@ def plots(out: Path, histories: dict, grid: GridReference, rows: list[dict], wp:
 
 
 def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_book=1000.0, grid_nx=100,
-            out=Path("runs/compare-rayleigh-benard"), json_path=None, progress=True, echo=print, T_floor=None) -> dict:
+            out=Path("runs/compare-rayleigh-benard"), json_path=None, progress=True, echo=print, T_floor=None,
+            remedies=("book",)) -> dict:
     """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
     from comparisons.report import markdown_table, write_csv, write_json
@@ -489,10 +494,10 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
          f"(Richardson limit {conv.get('extrapolated', float('nan')):.4f}, so the grid's own KE error is "
          f"{grid.ke_per_mass * M0 / conv.get('extrapolated', float('nan')) - 1.0:+.2%}), {grid.wall_seconds:.1f} s")
     rate = measure_throughput(walls[0], sides, dt=dt)
-    plan = [(N, h, w) for N, h in runs for w in walls]
-    cost = predicted_seconds([(N, h) for N, h, _ in plan], t_book, dt, rate)
+    plan = [(N, h, w, rem) for N, h in runs for w in walls for rem in remedies]
+    cost = predicted_seconds([(N, h) for N, h, _, _ in plan], t_book, dt, rate)
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
-         + ", ".join(f"N = {N}, h/dx = {h:g}, {w}: {c:.0f} s" for (N, h, w), c in zip(plan, cost))
+         + ", ".join(f"N = {N}, h/dx = {h:g}, {w}, {rem}: {c:.0f} s" for (N, h, w, rem), c in zip(plan, cost))
          + f"; total {sum(cost):.0f} s")
     rows, histories, run_dirs = [grid_row(grid)], {}, {}
     meta = {"provenance": provenance(), "grid": {"nx": grid.nx, "ny": grid.ny, "sides": sides,
@@ -518,22 +523,23 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
             plots(out, histories, grid, rows, report["work_precision"])
 
     try:
-        for (N, h, w), predicted in zip(plan, cost):
+        for (N, h, w, rem), predicted in zip(plan, cost):
+            name = f"N{N}-h{h:g}-{w}" + ("" if rem == "book" else f"-{rem}")
             try:
-                r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / f"N{N}-h{h:g}-{w}", progress=progress,
-                             T_floor=T_floor)
+                r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / name, progress=progress,
+                             T_floor=T_floor, remedy=rem)
             except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
-                echo(f"N = {N}, h/dx = {h:g}, {w}: {exc}")
-                r = blown_up(out / f"N{N}-h{h:g}-{w}", N, h, w, grid, start, dt, str(exc))
+                echo(f"N = {N}, h/dx = {h:g}, {w}, {rem}: {exc}")
+                r = blown_up(out / name, N, h, w, grid, start, dt, str(exc), rem)
             r["row"]["predicted_seconds"] = predicted
             rows.append(r["row"])
-            label = f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}"
+            label = f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}, {rem}"
             histories[label] = (r["t_book"], r["ke_book"])
-            run_dirs[label] = f"N{N}-h{h:g}-{w}"
+            run_dirs[label] = name
             write()
     finally:
         write()
-        shown = ("solver", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
+        shown = ("solver", "remedy", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
                  "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2", "temperature_l2",
                  "nusselt_bottom", "nusselt_top", "budget_residual", "wall_seconds", "particle_updates_per_second")
         echo("\n" + markdown_table(rows, list(shown)))

@@ -336,6 +336,15 @@ class Ghosts:
     def velocity(self, v: np.ndarray) -> np.ndarray:
         return np.concatenate([v, self.v_scale * v[self.twin] + self.v_shift])
 
+    def hydrostatic_pressure(self, P: np.ndarray, rho: np.ndarray, x: np.ndarray, gx: np.ndarray, g) -> np.ndarray:
+        """Image pressures P_twin + rho_twin g . (x_image - x_twin): the twin's pressure continued through the wall
+        by the hydrostatic gradient (Adami, Hu and Adams, J. Comput. Phys. 231, 2012), for the n = P.size points
+        and their images."""
+        images = P[self.twin]
+        if g is not None:
+            images = images + rho[self.twin] * ((gx - x[self.twin]) @ np.asarray(g))
+        return np.concatenate([P, images])
+
     def temperature(self, T: np.ndarray) -> np.ndarray:
         images = self.T_scale * T[self.twin] + self.T_shift
         if self.T_floor is not None:

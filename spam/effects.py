@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from spam.loads import WINDOWS_SCHEMA
+from spam.shifting import SCHEMA as SHIFTING_SCHEMA
 from spam.scene.schema import Key, non_negative, positive
 
 
@@ -25,18 +26,37 @@ class Effect:
 
 EFFECTS: dict[str, Effect] = {
     "pressure": Effect(
-        "symmetric pressure force and compression work, (P/rho^2)_i + (P/rho^2)_j [book 3.9]", {},
+        "symmetric pressure force and compression work, (P/rho^2)_i + (P/rho^2)_j [book 3.9]",
+        {"background": Key(float, 0.0, "reference pressure P_b subtracted in the momentum equation, "
+                                       "(P - P_b)/rho^2: a uniform P_b exerts no force on a disordered "
+                                       "arrangement (0: the book's form)"),
+         "form": Key(str, "symmetric", "symmetric: the book's (P/rho^2)_i + (P/rho^2)_j, exactly conservative; "
+                                       "difference: -(P_j - P_i)/(rho_i rho_j), free of the error proportional to "
+                                       "P on a disordered arrangement (spam/pair_forms.py)",
+                     choices=("symmetric", "difference")),
+         "images": Key(str, "state", "pressure of mirror images: state, from the equation of state of the image's "
+                                     "density and temperature (book 5.4, 5.10); hydrostatic, the twin's pressure "
+                                     "continued by rho g . (x_image - x_twin) (Adami, Hu and Adams 2012), which a "
+                                     "dynamic temperature image cannot push below zero",
+                       choices=("state", "hydrostatic"))},
         adds=("acceleration", "energy_rate")),
     "viscosity": Effect(
         "Newtonian viscous stress sigma = lambda div(v) I + eta (grad v + grad v^T), lambda = -eta (2D) [book 2.5]",
         {"nu": Key(float, 0.0, "kinematic viscosity (eta = rho nu); give nu or eta", check=non_negative),
          "eta": Key(float, 0.0, "shear viscosity", check=non_negative),
-         "lambda_": Key(float, float("nan"), "second viscosity; default -eta in 2D, -2 eta/3 in 3D (no bulk viscosity)")},
+         "lambda_": Key(float, float("nan"), "second viscosity; default -eta in 2D, -2 eta/3 in 3D (no bulk viscosity)"),
+         "form": Key(str, "gradient", "gradient: the book's two passes, grad v then div sigma [book 3.12]; pair: "
+                                      "the direct pair sum of Morris (1997) and Espanol-Revenga (2003), which "
+                                      "damps particle-scale noise (spam/pairwise_transport.py)",
+                     choices=("gradient", "pair"))},
         needs=("grad_v",), adds=("acceleration", "energy_rate")),
     "heat_conduction": Effect(
         "Fourier heat flux Q = -kappa grad T with the symmetric (Q/rho^2) divergence [book 2.5, 3.9, 5.8]",
         {"D_T": Key(float, 0.0, "thermal diffusivity (kappa = rho c_v D_T); give D_T or kappa", check=non_negative),
-         "kappa": Key(float, 0.0, "thermal conductivity", check=non_negative)},
+         "kappa": Key(float, 0.0, "thermal conductivity", check=non_negative),
+         "form": Key(str, "gradient", "gradient: the book's grad T then div Q [book 5.8]; pair: the direct pair "
+                                      "difference of Cleary and Monaghan (1999), which damps particle-scale noise",
+                     choices=("gradient", "pair"))},
         needs=("grad_T", "temperature"), adds=("energy_rate",)),
     "gravity": Effect(
         "uniform gravitational acceleration, potential energy -m g.r [book 2.2, 3.14]",
@@ -114,6 +134,11 @@ EFFECTS: dict[str, Effect] = {
     "xsph": Effect(
         "Monaghan's averaged velocity for the particle motion, r_dot = <v> [book 8.3, 8.4]", {},
         needs=("v_average",), adds=("position_rate",)),
+    "particle_shifting": Effect(
+        "shifting velocity down the particle-concentration gradient, dv = -beta h c grad C, with the convective "
+        "corrections dv . grad of v and e (Lind et al. 2012; delta+-SPH, Sun et al. 2017); beyond the book, "
+        "against the particle noise of a lattice fluid under pressure [book 6.11]", SHIFTING_SCHEMA,
+        adds=("position_rate", "acceleration", "energy_rate")),
 }
 
 
@@ -121,11 +146,15 @@ def effect_schemas() -> dict:
     return {name: e.schema for name, e in EFFECTS.items()}
 
 
-def needed_fields(listed, artificial_viscosity_form: str | None = None, damping_frame: str = "lab") -> set:
-    """Intermediate fields required by the listed effects."""
-    needs = set()
+def needed_fields(listed, artificial_viscosity_form: str | None = None, damping_frame: str = "lab",
+                  convected: tuple = (), pair_forms: tuple = ()) -> set:
+    """Intermediate fields required by the listed effects; `convected` names the gradients ("grad_v",
+    "grad_T") whose convective corrections particle shifting adds; effects in `pair_forms` (viscosity or heat
+    conduction as direct pair sums) need no gradient pass."""
+    needs = set(convected)
     for name in listed:
-        needs |= set(EFFECTS[name].needs)
+        if name not in pair_forms:
+            needs |= set(EFFECTS[name].needs)
     if artificial_viscosity_form == "particle":
         needs.add("div_v")
     if damping_frame == "stream":

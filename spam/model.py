@@ -55,6 +55,12 @@ class Model:
     curvature_c: float = 0.0  # invariant-curvature potential coefficient [book 5.7]
     windows: object = None  # spam.loads.BodyForceWindows of book 9.4, acting at reference_x
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
+    background_pressure: float = 0.0  # P_b subtracted in the momentum equation
+    pressure_difference: bool = False  # the difference form of the pressure force (spam/pair_forms.py)
+    hydrostatic_images: bool = False  # mirror images carry the twin's pressure continued hydrostatically
+    viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pairwise_transport.py)
+    conduction_pair: bool = False  # heat conduction as the direct pair difference
+    shifting: object = None  # spam.shifting.Shifting: the transport velocity against particle noise
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     extra: dict = field(default_factory=dict)
 
@@ -128,13 +134,23 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
                                       gamma=mat.gamma, P0=mat.P0)
     listed = tuple(eff.keys())
     av = eff.get("artificial_viscosity")
+    shift = eff.get("particle_shifting")
+    convected = () if not (shift and shift.convective_correction) else \
+        ("grad_v", "grad_T", "temperature") if mat.eos == "ideal_gas" else ("grad_v",)
+    pair_forms = tuple(name for name in ("viscosity", "heat_conduction") if name in eff and eff[name].form == "pair")
     m = Model(
         dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
         mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
         boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
         needs=frozenset(needed_fields(listed, av.form if av else None,
-                                      eff.damping.frame if "damping" in eff else "lab")), frozen=frozen,
+                                      eff.damping.frame if "damping" in eff else "lab", convected,
+                                      pair_forms)), frozen=frozen,
+        viscosity_pair="viscosity" in pair_forms, conduction_pair="heat_conduction" in pair_forms,
     )
+    if "pressure" in eff:
+        m.background_pressure = eff.pressure.background
+        m.pressure_difference = eff.pressure.form == "difference"
+        m.hydrostatic_images = eff.pressure.images == "hydrostatic"
     if "viscosity" in eff:
         m.eta, m.nu = eff.viscosity.eta, eff.viscosity.nu
         lam = eff.viscosity.lambda_
@@ -165,6 +181,11 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
         m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
     if av:
         m.av_form, m.av_linear, m.av_quadratic = av.form, av.linear, av.quadratic
+    if shift:
+        from spam.shifting import Shifting
+
+        spacing = initial_spacing(scene)
+        m.shifting = Shifting(shift, m.h, float(kernel_value(m.kernel, m.norm, m.h, spacing)[0]))
     if "artificial_stress" in eff:
         art = eff.artificial_stress
         spacing = art.spacing or initial_spacing(scene)

@@ -21,6 +21,7 @@ from spam import density_potentials, eos, passes
 from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
 from spam.model import Model
 from spam.neighbours import CellList, wrap
+from spam.pair_forms import pair_forms
 from spam.solids.stress import deviator_rate, yield_and_fail
 from spam.threads import threads_for
 
@@ -59,7 +60,7 @@ class Rates:
         self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
         self.y_centre = 0.5 * (b.lower[1] + b.upper[1]) if b.sheared else 0.0
         self.has = set(model.effects)
-        self.tensor = "viscosity" in self.has or "elasticity" in self.has
+        self.tensor = ("viscosity" in self.has and not model.viscosity_pair) or "elasticity" in self.has
         self.reflection_energy = 0.0  # energy added by particles reflected at mirrors, summed over the run
         self.calls = Counter()  # pass name -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
@@ -109,6 +110,21 @@ class Rates:
         if self.ghosts is None:
             return values
         return getattr(self.ghosts, how)(values)
+
+    def _viscosities(self, rho_all):
+        """(eta, lambda) at every point: lambda = -eta in 2D and -2 eta/3 in 3D unless given, 0 in 1D [book 2.5]."""
+        m, D = self.m, self.D
+        eta = np.ascontiguousarray(np.broadcast_to(m.eta if m.eta > 0 else m.nu * rho_all, rho_all.shape))
+        if D == 1:
+            return eta, np.zeros(rho_all.size)
+        lam = np.full(rho_all.size, m.lambda_) if m.lambda_ is not None else (-eta if D == 2 else -2.0 * eta / 3.0)
+        return eta, lam
+
+    def _conductivity(self, rho_all):
+        """kappa at every point (kappa, or rho c_v D_T)."""
+        m = self.m
+        return np.ascontiguousarray(np.broadcast_to(m.kappa if m.kappa > 0 else m.D_T * m.cv * rho_all,
+                                                    rho_all.shape))
 
     def _field(self, name, shape):
         self.allocated.add(name)
@@ -170,10 +186,12 @@ class Rates:
         M = rho_all.size
         P, e_int, sound = np.empty(M), np.empty(M), np.empty(M)
         eos.evaluate(m.eos_kind, m.eos_params, rho_all, e_all, P, e_int, sound)
+        if m.hydrostatic_images and self.ghosts is not None and not m.boundaries.sheared:
+            P = self.ghosts.hydrostatic_pressure(P[:N], rho, x, gx, m.gravity)
         if "pressure" not in self.has:
             P_force = np.zeros(M)
         else:
-            P_force = P.copy()
+            P_force = P - self.m.background_pressure
         if m.tensile_stress > 0:  # tensile failure: no stress where the mean stress -P exceeds it [book 9.13]
             broken = -P > m.tensile_stress
             if m.failure_strain > 0:  # and where the plastic strain exceeds its limit (permanent)
@@ -184,15 +202,15 @@ class Rates:
             div_v = self._extend("scalar", -rho_dot / rho)
             compress = np.minimum(div_v, 0.0)
             P_force += rho_all * (m.av_linear * m.h * sound * (-compress) + m.av_quadratic * m.h**2 * compress**2)
+        P_pair, pair_heat = EMPTY1, EMPTY2
+        if m.pressure_difference:  # the pressure acts through the pair forms, not the symmetric stress
+            P_pair, P_force = P_force, np.zeros(M)
         inv_rho2 = 1.0 / (rho_all * rho_all)
         if self.tensor:
             sigma = -P_force[:, None, None] * np.eye(D)
-            if "viscosity" in self.has:
+            if "viscosity" in self.has and not m.viscosity_pair:
                 gv = self._extend("velocity_gradient", grad_v)
-                eta = m.eta if m.eta > 0 else m.nu * rho_all
-                eta = np.broadcast_to(eta, (M,))
-                lam = (m.lambda_ if m.lambda_ is not None else (-eta if D == 2 else -2.0 * eta / 3.0)) \
-                    if D > 1 else np.zeros(M)
+                eta, lam = self._viscosities(rho_all)
                 div = np.trace(gv, axis1=1, axis2=2)
                 sigma = sigma + (np.asarray(lam) * div)[:, None, None] * np.eye(D) + \
                     eta[:, None, None] * (gv + gv.transpose(0, 2, 1))
@@ -210,10 +228,9 @@ class Rates:
         else:
             s_tensor = EMPTY3
             s_iso = -P_force / (rho_all * rho_all)  # division keeps P = rho^2/2 exactly -1/2 (book 3.11)
-        if "heat_conduction" in self.has:
+        if "heat_conduction" in self.has and not m.conduction_pair:
             gT = self._extend("temperature_gradient", grad_T)
-            kappa = m.kappa if m.kappa > 0 else m.D_T * m.cv * rho_all
-            Q = -np.broadcast_to(kappa, (M,))[:, None] * gT
+            Q = -self._conductivity(rho_all)[:, None] * gT
             q = np.ascontiguousarray(Q * inv_rho2[:, None])
             self.allocated.add("heat_flux")
         else:
@@ -233,6 +250,20 @@ class Rates:
                       m.core_eps, m.core_sigma, ghost_mirror, art_R, m.art_n, m.art_w,
                       acc, e_dot, core_e, mirror_e, virial)
         self.calls["forces"] += 1
+        if m.pressure_difference or m.viscosity_pair or m.conduction_pair:  # the pair forms (spam/pair_forms.py)
+            if m.viscosity_pair:
+                eta, lam = self._viscosities(rho_all)
+                shear, normal = eta - lam, (D + 2) * (lam + eta)
+            else:
+                shear = normal = EMPTY1
+            kappa = self._conductivity(rho_all) if m.conduction_pair else EMPTY1
+            account = with_energies and self.walled
+            source = m.boundaries.boundary_class(X, N - m.frozen, N) if account else EMPTY1.astype(np.int64)
+            pair_heat, pair_work = (np.empty((N, 2 * D)), np.empty((N, 2 * D))) if account else (EMPTY2, EMPTY2)
+            pair_forms(X, v_all, T_all if T_all is not None else EMPTY1, mass, rho_all, P_pair, shear, normal,
+                       kappa, nb, count, m.kernel, m.norm, m.h, self.periodic, self.length, self.shear_rate, source,
+                       acc, e_dot, pair_heat, pair_work)
+            self.calls["pair_forms"] += 1
         if "torque_correction" in self.has and s_tensor.size:  # cancel the pair forces' torque [book 8.9]
             torque, magnitude = np.empty(N), np.empty(N)
             args = (X, mass, s_tensor, nb, count, m.kernel, m.norm, m.h, self.periodic, self.length)
@@ -267,6 +298,15 @@ class Rates:
             acc -= (v - v_avg if m.damping_stream else v) / m.tau
         dy = np.empty((N, self.ncomp))
         dy[:, :D] = v_avg if "xsph" in self.has else v
+        if m.shifting is not None:  # transport velocity and its convective corrections (spam/shifting.py)
+            shift = m.shifting.velocity(X, mass, rho_all, sound, nb, count, m.kernel, m.norm, self.periodic,
+                                        self.length, N)
+            self.calls["shifting"] += 1
+            dy[:, :D] += shift
+            if m.shifting.correct:
+                acc += m.shifting.convective(shift, grad_v)
+                if self.col_e >= 0:
+                    e_dot += m.cv * m.shifting.convective(shift, grad_T)
         if self.shear_rate:
             dy[:, 0] += self.shear_rate * (x[:, 1] - self.y_centre)
             acc[:, 0] -= self.shear_rate * v[:, 1]
@@ -290,6 +330,9 @@ class Rates:
             passes.boundary_exchange(X, v_all, mass, s_iso, s_tensor, q, nb, count, m.kernel, m.norm, m.h,
                                      self.periodic, self.length, source, heat, work)
             out["boundary_heat"], out["boundary_work"] = heat.sum(axis=0), work.sum(axis=0)
+            if pair_heat.size:  # the boundary terms of the pair forms
+                out["boundary_heat"] = out["boundary_heat"] + pair_heat.sum(axis=0)
+                out["boundary_work"] = out["boundary_work"] + pair_work.sum(axis=0)
             out["reflection_energy"] = self.reflection_energy
         if with_energies:
             out["core_energy"] = core_e

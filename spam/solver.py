@@ -332,6 +332,10 @@ def check(scene):
         raise SceneError("effect 'tensile_failure' tests the mean stress -P: list effect 'pressure' too")
     if "artificial_stress" in eff and "pressure" not in eff:
         raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
+    if "particle_shifting" in eff and ("sheared" in kinds or "open" in kinds):
+        raise SceneError(f"effect 'particle_shifting' pushes particles out through a free surface and is not "
+                         f"defined in a sheared box: it needs periodic, mirror, fixed or reflecting boundaries "
+                         f"(got {kinds!r})")
     if ini.shape == "tapered_bar" and dim != 2:
         raise SceneError(f"key 'initial.shape' = 'tapered_bar': the bar is two-dimensional (domain.dimension = {dim})")
     if ini.velocity in ROLLS and dim != 2:

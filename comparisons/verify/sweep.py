@@ -1,0 +1,125 @@
+"""`spamcv verify`: every verification flow at three or more resolutions, per particle scheme and wall rule,
+at fixed h/dx and along the joint limit (h/dx growing like n^(1/3)), with the error, its observed order and
+the wall time. Rows are appended to DIR/rows.jsonl as each run finishes, so an interrupted sweep resumes where
+it stopped; DIR/rows.csv, DIR/orders.csv and DIR/verify.json are rewritten from them.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.convergence import observed_order
+from comparisons.verify.flows import FLOWS, Run
+
+H_DX = 3.0  # the book's h/dx, the fixed-ratio path and the joint path's start
+PATHS = ("fixed", "joint")
+
+
+def h_dx_of(flow, n: int, path: str, quick: bool) -> float:
+    """h/dx of a run: H_DX on the fixed path; on the joint path H_DX (n / n_first)^(1/3) from the sweep's first
+    size, so the neighbour count grows like N^(1/3) while h itself shrinks like N^(-1/6)."""
+    return H_DX if path == "fixed" else round(H_DX * (n / flow_sizes(flow, quick)[0]) ** (1.0 / 3.0), 3)
+
+
+def flow_sizes(flow, quick: bool) -> tuple:
+    return flow.quick if quick else flow.resolutions
+
+
+def run_case(flow, n: int, h_dx: float, remedy: str, walls: str | None) -> dict:
+    """One run of a flow; its row (error and the flow's other measures, cost)."""
+    from spam import solver
+    from spam.result import SimulationError
+
+    scene = flow.scene(n, h_dx, remedy, walls)
+    start = {}
+
+    def factory(sc):
+        y, model, rates = solver.initial_state(sc)
+        flow.start(flow, sc, y, model, rates)
+        start["y"] = y.copy()
+        return y, model, rates
+
+    row = {"flow": flow.name, "remedy": remedy, "walls": walls or "periodic", "n": n, "h_dx": h_dx}
+    try:
+        result = solver.run(scene, out_dir=None, progress=False, state_factory=factory)
+    except SimulationError as exc:
+        return {**row, "error": math.nan, "status": f"blown-up: {exc}"}
+    t = solver.steps_of(scene) * scene.time.dt
+    run = Run(scene, start["y"], result.state, result.model, result.rates, t, result.series)
+    measures = flow.measure(flow, run)
+    return {**row, "N": result.model.n_mobile, "neighbours": float(np.mean(result.series["neighbours"])),
+            **{k: float(v) for k, v in measures.items()}, "t": t, "steps": solver.steps_of(scene),
+            "wall_seconds": result.wall_seconds,
+            "particle_updates_per_second": result.counters["particle_updates_per_second"], "status": "finished"}
+
+
+def _key(row) -> tuple:
+    return row["flow"], row["remedy"], row["walls"], row["n"], row["h_dx"]
+
+
+def orders(rows: list[dict]) -> list[dict]:
+    """Observed order of |error| in n (n ~ 1/dx ~ N^(1/2)) per flow, remedy, wall rule and path."""
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        groups.setdefault((r["flow"], r["remedy"], r["walls"], r["path"]), []).append(r)
+    out = []
+    for (flow, remedy, walls, path), rs in groups.items():
+        rs = sorted(rs, key=lambda r: r["n"])
+        fit = observed_order([r["n"] for r in rs], [r["error"] for r in rs])
+        out.append({"flow": flow, "remedy": remedy, "walls": walls, "path": path,
+                    "n": " ".join(str(r["n"]) for r in rs),
+                    "errors": " ".join(f"{r['error']:+.3g}" for r in rs),
+                    "order": fit["order"], "order_sigma": fit["order_sigma"], "converges": fit["converges"],
+                    "crosses_zero": fit["crosses_zero"], "wall_seconds": sum(r.get("wall_seconds", 0.0) for r in rs)})
+    return out
+
+
+def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, walls=None,
+           out=Path("runs/verify"), echo=print, progress=True) -> dict:
+    """Run the sweep (skipping runs already in out/rows.jsonl) and write the tables; returns {rows, orders}."""
+    from comparisons.report import markdown_table, write_csv, write_json
+    from spam.result import provenance
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    log = out / "rows.jsonl"
+    done = {}
+    if log.exists():
+        for line in log.read_text().splitlines():
+            if line.strip():
+                r = json.loads(line)
+                done[_key(r)] = r
+    plan = []
+    for name in flows:
+        flow = FLOWS[name]
+        for rule in (walls or flow.walls) if flow.walls != ("periodic",) else (None,):
+            for remedy in remedies:
+                for path in paths:
+                    plan += [(flow, n, h_dx_of(flow, n, path, quick), remedy, rule, path) for n in flow_sizes(flow, quick)]
+    rows = []
+    from tqdm import tqdm
+
+    with tqdm(total=len(plan), desc="verify", disable=not progress, leave=False) as bar:
+        for flow, n, h_dx, remedy, rule, path in plan:
+            key = (flow.name, remedy, rule or "periodic", n, h_dx)
+            if key not in done:
+                done[key] = run_case(flow, n, h_dx, remedy, rule)
+                with log.open("a") as f:
+                    f.write(json.dumps(done[key]) + "\n")
+            rows.append({**done[key], "path": path})
+            bar.update(1)
+    fits = orders(rows)
+    write_csv(out / "rows.csv", rows)
+    write_csv(out / "orders.csv", fits)
+    write_json(out / "verify.json", {"provenance": provenance(), "rows": rows, "orders": fits,
+                                     "quick": quick, "remedies": list(remedies), "paths": list(paths)})
+    echo(markdown_table(rows, ["flow", "remedy", "walls", "path", "n", "N", "h_dx", "neighbours", "error",
+                               "wall_seconds", "status"]))
+    echo("\n" + markdown_table(fits, ["flow", "remedy", "walls", "path", "n", "errors", "order", "order_sigma",
+                                      "converges", "wall_seconds"]))
+    echo(f"\nwrote {out / 'rows.csv'}, {out / 'orders.csv'} and {out / 'verify.json'}")
+    return {"rows": rows, "orders": fits}

@@ -1,0 +1,118 @@
+"""Pressure, viscosity and heat conduction as direct pair differences, beside the book's forms [book 3.9, 3.12].
+
+**Pressure.** The book's symmetric force sum_j m_j [(P/rho^2)_i + (P/rho^2)_j] grad_i w_ij conserves momentum and
+energy exactly, but on any arrangement that is not a perfect lattice it carries the zeroth-moment error
+P sum_j V_j grad_i w_ij, proportional to the pressure itself, not to its gradient. In a gas whose pressure is a
+hundred times its dynamic pressure that error drives particle-scale noise and an effective viscosity that no N
+removes. The difference form (Monaghan, Annu. Rev. Astron. Astrophys. 30, 1992, eq. 2.9; Price 2012 sec. 2.4)
+
+    dv_i/dt = -sum_j (m_j / rho_i rho_j) (P_j - P_i) grad_i w_ij,   de_i/dt = (P_i / rho_i^2) sum_j m_j v_ij . grad_i w_ij
+
+feels only pressure differences, so a uniform pressure exerts no force on any arrangement. It gives up exact
+conservation: the pair forces are not antisymmetric, so momentum and energy drift at the discretisation error.
+
+**Viscosity and conduction.**
+
+The book computes grad v and grad T by one pair sum and their fluxes' divergence by a second [book 3.12, 5.8].
+That nested operator does not see the shortest particle-scale modes: a velocity that alternates from particle to
+particle has nearly zero summed gradient, so the book's viscosity leaves particle noise undamped. The pair forms
+of Morris, Fox and Zhu (J. Comput. Phys. 136, 1997), Cleary and Monaghan (J. Comput. Phys. 148, 1999) and
+Espanol and Revenga (Phys. Rev. E 67, 2003) difference the values of each pair directly and damp every scale:
+
+    dv_i/dt = sum_j (m_j / rho_i rho_j) (w'/r)_ij [A_ij v_ij + B_ij (e_ij . v_ij) e_ij],
+              A = eta - lambda, B = (D + 2)(lambda + eta),
+    de_i/dt = -1/2 sum_j (m_j / rho_i rho_j) (w'/r)_ij [A_ij |v_ij|^2 + B_ij (e_ij . v_ij)^2]
+              + sum_j (m_j / rho_i rho_j) (kappa_i + kappa_j) (w'/r)_ij (T_i - T_j),
+
+with v_ij = v_i - v_j, e_ij = r_ij / r_ij and pair means of eta and lambda. To second order in the separation
+these are eta lap v + (lambda + eta) grad div v [book 2.5] and div(kappa grad T) per unit density (the kernel's
+moments: sum_j V_j (w'/r) r_ij r_ij = -I). Each pair exchanges equal and opposite momentum and heat and the
+viscous work is dissipated as heat, so linear momentum and total energy are conserved to round-off; the
+shear part is a non-central force (angular momentum is not). Images carry their wall rule's velocity and
+temperature, so the walls act through the same pair terms.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from spam.kernels import kernel
+from spam.neighbours import pair_vector
+
+
+@numba.njit(cache=True, parallel=True)
+def pair_forms(x, v, T, mass, rho, P, shear_coeff, normal_coeff, kappa, nb, count, kind, norm, h, periodic,
+               length, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
+    """Add the listed pair forms to acc and, where e_dot has rows, to the energy rate: the difference pressure
+    force and its work (P has zero length when off), the pair viscosity and its heating (shear_coeff = A_i,
+    normal_coeff = B_i per point, pair means taken; zero length when off), the pair conduction (kappa; T the
+    temperature). A sheared box adds the stream velocity difference.
+
+    Where boundary_heat has rows, also the energy the boundary points j of class source[j] >= 0 pass to each
+    moving particle i (source[i] < 0), as `passes.boundary_exchange` does for the book's forms [book 5.10
+    energy budget]: heat m_i (de_i/dt)_conduction and work m_i [v_i . (dv_i/dt) + (de_i/dt)_mechanical]."""
+    n, dim = acc.shape
+    energy = e_dot.size > 0
+    heat = kappa.size > 0
+    viscous = shear_coeff.size > 0
+    pressure = P.size > 0
+    account = boundary_heat.size > 0
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        dv = np.empty(dim)
+        a_ij = np.empty(dim)
+        a_i = np.zeros(dim)
+        edot = 0.0
+        if account:
+            boundary_heat[i, :] = 0.0
+            boundary_work[i, :] = 0.0
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
+            if r2 == 0.0:
+                continue
+            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+            f = mass[j] / (rho[i] * rho[j]) * dw_r
+            for a in range(dim):
+                dv[a] = v[i, a] - v[j, a]
+                a_ij[a] = 0.0
+            if dim > 1:
+                dv[0] += shear_rate * dx[1]
+            mech = 0.0
+            q = 0.0
+            if pressure:
+                dP = P[j] - P[i]
+                work = 0.0
+                for a in range(dim):
+                    a_ij[a] -= f * dP * dx[a]
+                    work += dv[a] * dx[a]
+                mech += P[i] / (rho[i] * rho[i]) * mass[j] * dw_r * work
+            if viscous:
+                A = 0.5 * (shear_coeff[i] + shear_coeff[j])
+                B = 0.5 * (normal_coeff[i] + normal_coeff[j])
+                r = np.sqrt(r2)
+                ev = 0.0
+                vv = 0.0
+                for a in range(dim):
+                    ev += dx[a] * dv[a]
+                    vv += dv[a] * dv[a]
+                ev /= r
+                for a in range(dim):
+                    a_ij[a] += f * (A * dv[a] + B * ev * dx[a] / r)
+                mech -= 0.5 * f * (A * vv + B * ev * ev)
+            if heat:
+                q = f * (kappa[i] + kappa[j]) * (T[i] - T[j])
+            for a in range(dim):
+                a_i[a] += a_ij[a]
+            edot += mech + q
+            if account and source[i] < 0 and source[j] >= 0:
+                power = mech
+                for a in range(dim):
+                    power += v[i, a] * a_ij[a]
+                boundary_work[i, source[j]] += mass[i] * power
+                boundary_heat[i, source[j]] += mass[i] * q
+        for a in range(dim):
+            acc[i, a] += a_i[a]
+        if energy:
+            e_dot[i] += edot

@@ -1,0 +1,57 @@
+"""Named particle schemes: sets of effect options against particle noise, applied to any fluid scene.
+
+``book`` is the book's scheme as the scene states it. Each other name switches on one remedy from modern SPH
+(measured one by one and together by ``spamcv verify``; README "A SPAM fluid that converges"):
+
+* ``difference-pressure``: the pressure force in difference form (spam/pair_forms.py), which a uniform pressure
+  cannot push on a disordered arrangement;
+* ``pair-viscosity``: viscosity and heat conduction as direct pair differences (spam/pair_forms.py), which damp
+  particle-scale noise that the book's nested gradient form cannot see;
+* ``shifting``: the delta+-SPH shifting velocity with its convective corrections (spam/shifting.py);
+* ``wendland-c4``: Wendland's C4 weight function instead of Lucy's (smoother pair forces, no pairing instability
+  at large neighbour counts; Dehnen and Aly 2012), best with the joint limit's growing h/dx;
+* ``hydrostatic-images``: mirror images carry their twin's pressure continued hydrostatically instead of the
+  pressure of their image temperature;
+* ``recommended``: difference-pressure, pair-viscosity and hydrostatic-images together, the set the verification
+  flows single out (README, "A SPAM fluid that converges").
+
+Names join with '+' ("recommended+shifting").
+
+A remedy only sets options of effects the scene already lists (or adds particle shifting): it never adds
+physics the scene does not call for.
+"""
+
+from __future__ import annotations
+
+REMEDIES: dict[str, dict] = {
+    "book": {},
+    "difference-pressure": {"effects.pressure.form": "difference"},
+    "hydrostatic-images": {"effects.pressure.images": "hydrostatic"},
+    "pair-viscosity": {"effects.viscosity.form": "pair", "effects.heat_conduction.form": "pair"},
+    "shifting": {"effects.particle_shifting": {}},
+    "wendland-c4": {"resolution.kernel": "wendland_c4"},
+}
+REMEDIES["recommended"] = {**REMEDIES["difference-pressure"], **REMEDIES["pair-viscosity"],
+                           **REMEDIES["hydrostatic-images"]}
+
+
+def remedy_settings(name: str) -> dict:
+    """The scene settings of scheme `name`: one of REMEDIES, or several joined by '+' (for example
+    'pair-viscosity+shifting')."""
+    settings = {}
+    for part in name.split("+"):
+        if part not in REMEDIES:
+            raise ValueError(f"remedy {name!r}: {part!r} is not one of {', '.join(REMEDIES)} (join several with '+')")
+        settings.update(REMEDIES[part])
+    return settings
+
+
+def remedy_overrides(name: str, listed_effects) -> list[str]:
+    """`--set` overrides that turn scheme `name` on for a scene listing `listed_effects` (effect names)."""
+    out = []
+    for key, value in remedy_settings(name).items():
+        section, effect = key.split(".")[:2]
+        if section == "effects" and effect != "particle_shifting" and effect not in listed_effects:
+            continue  # the scene does not call for this effect: nothing to change
+        out.append(f"{key}={{}}" if value == {} else f'{key}="{value}"')
+    return out

@@ -1,0 +1,127 @@
+"""The remedies against particle noise as units: what each conserves, what it removes, what it costs nothing
+when it is not listed (spam/pair_forms.py, spam/shifting.py, spam/remedies.py)."""
+
+import numpy as np
+import pytest
+
+from spam import solver
+from spam.remedies import remedy_overrides, remedy_settings
+from tests.spam.scenes import fluid, scene_from
+
+VISCOUS = {"viscosity": {"nu": 0.3, "form": "pair"}}
+CONDUCTING = {"heat_conduction": {"D_T": 0.3, "form": "pair"}}
+
+
+def _rates(effects, **kw):
+    y, model, rates = solver.initial_state(scene_from(fluid(n=10, effects=effects, **kw)))
+    return y, model, rates
+
+
+def test_pair_viscosity_and_conduction_conserve_momentum_and_energy_to_round_off():
+    """Equal and opposite pair forces and heat; viscous work becomes heat: d/dt (sum m v) = 0 and
+    d/dt (sum m v^2/2 + m e) = 0 for any state (no pressure, so only these terms act)."""
+    y, model, rates = _rates({**VISCOUS, **CONDUCTING})
+    y[:, 4] += 0.2 * np.sin(y[:, 0])  # a temperature contrast
+    dy = rates(y, 0.0)
+    m = model.mass
+    v, a, e_dot = y[:, 2:4], dy[:, 2:4], dy[:, 4]
+    assert np.abs(a).max() > 1e-3 and np.abs(e_dot).max() > 1e-3
+    assert np.abs((m[:, None] * a).sum(axis=0)).max() < 1e-14
+    assert abs(float((m * ((v * a).sum(axis=1) + e_dot)).sum())) < 1e-14
+
+
+@pytest.mark.parametrize("form", ["gradient", "pair"])
+def test_viscosity_forms_agree_on_a_smooth_flow(form):
+    """Both forms approximate eta lap v + (lambda + eta) grad div v [book 2.5] (lambda = -eta in 2D): on a
+    regular lattice and a smooth shear mode u_x = sin(k y) both give -nu k^2 u_x to the kernel's
+    second-order error."""
+    n = 32
+    d = fluid(n=n, effects={"viscosity": {"nu": 1.0, "form": form}}, displacement=0.0, velocity="zero",
+              eos="isothermal")
+    y, model, rates = solver.initial_state(scene_from(d))
+    k = 2 * np.pi / n
+    y[:, 2] = np.sin(k * y[:, 1])
+    a = rates(y, 0.0)[:, 2]
+    ratio = float((a * y[:, 2]).sum() / (y[:, 2] ** 2).sum()) / (-k * k)
+    assert ratio == pytest.approx(1.0, abs=0.05)
+
+
+def test_difference_pressure_feels_no_uniform_pressure_on_a_disordered_arrangement():
+    """A uniform pressure pushes nothing in the difference form, whatever the arrangement; the book's symmetric
+    form pushes by P sum_j V_j grad w_ij, the zeroth-moment error that drives particle noise [book 3.9]."""
+    from spam import passes
+    from spam.pair_forms import pair_forms
+
+    y, model, rates = _rates({"pressure": {}}, eos="isothermal", displacement=0.3)
+    f = rates.evaluate(y, 0.0)
+    x, v, rho, m = f["x"], f["v"], f["rho"], model.mass
+    nb, count = rates.cells.build(x, x.shape[0])
+    args = (model.kernel, model.norm, model.h, rates.periodic, rates.length)
+    P = np.full(rho.size, 1.0)
+    e0, e1 = np.zeros(0), np.zeros((0, 0))
+    a_symmetric, e_symmetric = np.empty_like(v), np.empty(rho.size)
+    passes.forces(x, v, m, rho, -P / rho**2, np.zeros((0, 0, 0)), e1, f["sound"], nb, count, *args, 0.0, 0.0, 0.0,
+                  0.0, 1.0, np.zeros(0, dtype=np.bool_), e0, 4.0, 1.0, a_symmetric, e_symmetric, e0, e0,
+                  np.zeros((0, 0, 0)))
+    a_difference, e_difference = np.zeros_like(v), np.zeros(rho.size)
+    pair_forms(x, v, e0, m, rho, P, e0, e0, e0, nb, count, *args, 0.0, np.zeros(0, dtype=np.int64), a_difference,
+               e_difference, e1, e1)
+    assert np.abs(a_symmetric).max() > 0.02
+    assert np.abs(a_difference).max() == 0.0
+
+
+def test_hydrostatic_images_continue_the_pressure_through_the_wall():
+    """P_image = P_twin + rho_twin g . (x_image - x_twin) [Adami, Hu and Adams 2012]: on the conducting rest
+    state the image pressures continue the linear hydrostatic profile."""
+    from comparisons.verify.flows import FLOWS
+
+    scene = FLOWS["rest-state"].scene(12, 3.0, "hydrostatic-images", "dynamic")
+    y, model, rates = solver.initial_state(scene)
+    f = rates.evaluate(y, 0.0)
+    assert model.hydrostatic_images
+    ghosts = rates.ghosts
+    # rebuild the extended pressure as rates does and check one image against the formula
+    x = f["x"]
+    gx = ghosts.build(x, 0.0)
+    P = ghosts.hydrostatic_pressure(f["P"], f["rho"], x, gx, model.gravity)
+    j = int(np.argmin(gx[:, 1]))  # an image below the floor
+    twin = ghosts.twin[j]
+    expected = f["P"][twin] + f["rho"][twin] * model.gravity[1] * (gx[j, 1] - x[twin, 1])
+    assert P[x.shape[0] + j] == pytest.approx(expected, rel=1e-14)
+    assert P[x.shape[0] + j] > f["P"][twin]  # deeper is higher pressure
+
+
+def test_shifting_evens_out_a_disordered_arrangement():
+    """With only the shifting velocity acting, a jittered lattice relaxes: the spread of the summed density falls
+    (the particles move down the concentration gradient)."""
+    d = fluid(n=16, effects={"particle_shifting": {"coefficient": 0.5}}, eos="isothermal", velocity="zero",
+              displacement=0.3, dt=0.3, steps=20)
+    scene = scene_from(d)
+    y0, _, rates = solver.initial_state(scene)
+    spread0 = rates.evaluate(y0, 0.0)["rho"].std()
+    result = solver.run(scene, progress=False)
+    spread = result.rates.evaluate(result.state, 0.0)["rho"].std()
+    assert spread < 0.6 * spread0
+    assert result.counters["passes"]["shifting"] == result.counters["passes"]["forces"]
+
+
+def test_unlisted_remedies_cost_nothing():
+    """The book's scheme runs no pair-form or shifting pass and allocates nothing for them."""
+    r = solver.run(scene_from(fluid(n=8, steps=4, effects={"pressure": {}, "viscosity": {"nu": 0.25}})),
+                   progress=False)
+    assert "pair_forms" not in r.counters["passes"] and "shifting" not in r.counters["passes"]
+    r = solver.run(scene_from(fluid(n=8, steps=4, effects={"pressure": {}, **VISCOUS})), progress=False)
+    assert "gradients" not in r.counters["passes"]  # the pair form needs no velocity gradient
+    assert r.counters["passes"]["pair_forms"] == r.counters["passes"]["forces"]
+
+
+def test_remedy_names_compose_and_touch_only_listed_effects():
+    assert remedy_settings("recommended") == {"effects.pressure.form": "difference",
+                                              "effects.viscosity.form": "pair",
+                                              "effects.heat_conduction.form": "pair",
+                                              "effects.pressure.images": "hydrostatic"}
+    assert remedy_settings("pair-viscosity+shifting")["effects.particle_shifting"] == {}
+    # a scene without conduction gets no conduction option
+    assert remedy_overrides("pair-viscosity", ["pressure", "viscosity"]) == ['effects.viscosity.form="pair"']
+    with pytest.raises(ValueError, match="'nonsense' is not one of"):
+        remedy_settings("recommended+nonsense")
