@@ -26,11 +26,9 @@ class Effect:
 
 EFFECTS: dict[str, Effect] = {
     "pressure": Effect(
-        "symmetric pressure force and compression work, (P/rho^2)_i + (P/rho^2)_j [book 3.9]",
-        {"background": Key(float, 0.0, "reference pressure P_b subtracted in the momentum equation, "
-                                       "(P - P_b)/rho^2: a uniform P_b exerts no force on a disordered "
-                                       "arrangement (0: the book's form)"),
-         "form": Key(str, "symmetric", "symmetric: the book's (P/rho^2)_i + (P/rho^2)_j, exactly conservative; "
+        "pressure force and compression work: the book's symmetric (P/rho^2)_i + (P/rho^2)_j [book 3.9], or the "
+        "difference form",
+        {"form": Key(str, "symmetric", "symmetric: the book's (P/rho^2)_i + (P/rho^2)_j, exactly conservative; "
                                        "difference: -(P_j - P_i)/(rho_i rho_j), free of the error proportional to "
                                        "P on a disordered arrangement (spam/pair_forms.py)",
                      choices=("symmetric", "difference")),

@@ -55,7 +55,6 @@ class Model:
     curvature_c: float = 0.0  # invariant-curvature potential coefficient [book 5.7]
     windows: object = None  # spam.core.loads.BodyForceWindows of book 9.4, acting at reference_x
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
-    background_pressure: float = 0.0  # P_b subtracted in the momentum equation
     pressure_difference: bool = False  # the difference form of the pressure force (spam/pair_forms.py)
     hydrostatic_images: bool = False  # mirror images carry the twin's pressure continued hydrostatically
     viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pairwise_transport.py)
@@ -148,7 +147,6 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
         viscosity_pair="viscosity" in pair_forms, conduction_pair="heat_conduction" in pair_forms,
     )
     if "pressure" in eff:
-        m.background_pressure = eff.pressure.background
         m.pressure_difference = eff.pressure.form == "difference"
         m.hydrostatic_images = eff.pressure.images == "hydrostatic"
     if "viscosity" in eff:

@@ -191,7 +191,7 @@ class Rates:
         if "pressure" not in self.has:
             P_force = np.zeros(M)
         else:
-            P_force = P - self.m.background_pressure
+            P_force = P.copy()
         if m.tensile_stress > 0:  # tensile failure: no stress where the mean stress -P exceeds it [book 9.13]
             broken = -P > m.tensile_stress
             if m.failure_strain > 0:  # and where the plastic strain exceeds its limit (permanent)
