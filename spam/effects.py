@@ -45,11 +45,12 @@ EFFECTS: dict[str, Effect] = {
          "lambda_": Key(float, float("nan"), "second viscosity; default -eta in 2D, -2 eta/3 in 3D (no bulk viscosity)"),
          "form": Key(str, "gradient", "gradient: the book's two passes, grad v then div sigma [book 3.12]; pair: "
                                       "the direct pair sum of Morris (1997) and Espanol-Revenga (2003), which "
-                                      "damps particle-scale noise (spam/pairwise_transport.py)",
+                                      "damps particle-scale noise (spam/pair_forms.py)",
                      choices=("gradient", "pair"))},
         needs=("grad_v",), adds=("acceleration", "energy_rate")),
     "heat_conduction": Effect(
-        "Fourier heat flux Q = -kappa grad T with the symmetric (Q/rho^2) divergence [book 2.5, 3.9, 5.8]",
+        "Fourier heat flux Q = -kappa grad T, by the book's symmetric (Q/rho^2) divergence [book 2.5, 3.9, 5.8] or the "
+        "pair difference",
         {"D_T": Key(float, 0.0, "thermal diffusivity (kappa = rho c_v D_T); give D_T or kappa", check=non_negative),
          "kappa": Key(float, 0.0, "thermal conductivity", check=non_negative),
          "form": Key(str, "gradient", "gradient: the book's grad T then div Q [book 5.8]; pair: the direct pair "

@@ -57,7 +57,7 @@ class Model:
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     pressure_difference: bool = False  # the difference form of the pressure force (spam/pair_forms.py)
     hydrostatic_images: bool = False  # mirror images carry the twin's pressure continued hydrostatically
-    viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pairwise_transport.py)
+    viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pair_forms.py)
     conduction_pair: bool = False  # heat conduction as the direct pair difference
     shifting: object = None  # spam.shifting.Shifting: the transport velocity against particle noise
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]

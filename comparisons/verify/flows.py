@@ -253,9 +253,10 @@ def poiseuille_measure(flow, run) -> dict:
     scene, model, y = run.scene, run.model, run.y
     n, D, H = model.n_mobile, model.dim, _height(scene)
     yy, vx = y[:n, 1], y[:n, D]
-    centre = np.abs(yy - 0.5 * H) <= 1.0
-    exact = scene.effects.gravity.g[0] * H * H / (8.0 * scene.effects.viscosity.nu)
-    profile = np.sqrt(np.mean((vx - poiseuille_profile(scene, yy)) ** 2)) / exact
+    centre = np.abs(yy - 0.5 * H) <= 1.0  # the rows next to the centreline, against the profile's mean there
+    exact = float(np.mean(poiseuille_profile(scene, yy[centre])))
+    peak = scene.effects.gravity.g[0] * H * H / (8.0 * scene.effects.viscosity.nu)
+    profile = np.sqrt(np.mean((vx - poiseuille_profile(scene, yy)) ** 2)) / peak
     return {"error": float(np.mean(vx[centre])) / exact - 1.0, "measured": float(np.mean(vx[centre])),
             "exact": exact, "profile_l2": float(profile)}
 

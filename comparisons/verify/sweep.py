@@ -21,7 +21,7 @@ PATHS = ("fixed", "joint")
 
 def h_dx_of(flow, n: int, path: str, quick: bool) -> float:
     """h/dx of a run: H_DX on the fixed path; on the joint path H_DX (n / n_first)^(1/3) from the sweep's first
-    size, so the neighbour count grows like N^(1/3) while h itself shrinks like N^(-1/6)."""
+    size, so the neighbour count grows like N^(1/3) while h relative to the flow shrinks like N^(-1/3)."""
     return H_DX if path == "fixed" else round(H_DX * (n / flow_sizes(flow, quick)[0]) ** (1.0 / 3.0), 3)
 
 

@@ -1,8 +1,9 @@
 """The verification flows of the SPAM fluid at coarse resolutions (`spamcv verify --quick`): the book's scheme
 against the recommended remedies, with observed orders and tolerances (README, "A SPAM fluid that converges").
 
-These tests also pin the strength of every transport term: a factor 1.05 on the viscosity, the conductivity,
-the kernel normalisation or a wall rule's image values moves an error below past its tolerance."""
+These tests also pin the strength of every transport term: a factor 1.05 on the viscosity, the conductivity or
+a wall rule's image values moves an error below past its tolerance (the kernel normalisation, which the scaled
+coefficients here do not feel, is pinned by the lattice sums of tests/spam/test_lattice_sums.py)."""
 
 import numpy as np
 import pytest
@@ -48,7 +49,7 @@ def _extrapolated(n, err, p=2.0):
 # the recommended scheme: every flow within its tolerance at n = 32 (24, 25 for the wall flows), falling at
 # second order; the numbers are the measured errors at the finest quick level with room for round-off
 @pytest.mark.parametrize("flow, tolerance", [("shear-wave", 0.01), ("heat-mode", 0.015), ("sound-wave", 0.025),
-                                             ("poiseuille", 0.002)])
+                                             ("poiseuille", 0.004)])
 def test_recommended_scheme_converges_at_second_order(sweep, flow, tolerance):
     n, err, _ = _series(sweep, flow)
     assert abs(err[-1]) < tolerance
@@ -117,7 +118,7 @@ def test_gradient_form_transport_extrapolates_to_the_exact_rate(sweep, flow, tol
 
 def test_linear_modes_are_the_textbook_limits():
     """Without dissipation the roots are 0 (entropy) and i k c with c^2 = gamma T0; with it the sound damps at
-    Gamma = k^2 [nu + (gamma - 1) D_T] / 2 to first order, and the entropy mode at D_T k^2 / gamma."""
+    Gamma = k^2 [nu + (gamma - 1) D_T / gamma] / 2 to first order, and the entropy mode at D_T k^2 / gamma."""
     k, T0, gamma = 0.2, 1.3, 2.0
     s, _ = linear_modes(k, 1.0, T0, gamma, 0.0, 0.0)
     assert abs(s[0]) < 1e-12 and s[1].imag == pytest.approx(k * np.sqrt(gamma * T0), rel=1e-12)

@@ -72,8 +72,9 @@ def test_difference_pressure_feels_no_uniform_pressure_on_a_disordered_arrangeme
 
 
 def test_hydrostatic_images_continue_the_pressure_through_the_wall():
-    """P_image = P_twin + rho_twin g . (x_image - x_twin) [Adami, Hu and Adams 2012]: on the conducting rest
-    state the image pressures continue the linear hydrostatic profile."""
+    """P_image = P_twin + rho_twin g . (x_image - x_twin) [Adami, Hu and Adams 2012], deeper images at higher
+    pressure. (That the right-hand side uses them is pinned end to end by the rest state of test_verify.py: with
+    the images of the state, the difference pressure's wall heat is off by 10-216 %.)"""
     from comparisons.verify.flows import FLOWS
 
     scene = FLOWS["rest-state"].scene(12, 3.0, "hydrostatic-images", "dynamic")
@@ -107,7 +108,7 @@ def test_shifting_evens_out_a_disordered_arrangement():
 
 
 def test_unlisted_remedies_cost_nothing():
-    """The book's scheme runs no pair-form or shifting pass and allocates nothing for them."""
+    """The book's scheme runs no pair-form or shifting pass; the pair viscosity needs no gradient pass."""
     r = solver.run(load_scene(fluid(n=8, steps=4, effects={"pressure": {}, "viscosity": {"nu": 0.25}})),
                    progress=False)
     assert "pair_forms" not in r.counters["passes"] and "shifting" not in r.counters["passes"]
