@@ -24,6 +24,14 @@ class Effect:
     adds: tuple = ()  # "acceleration", "energy_rate", "position_rate"
 
 
+def transport_form(book: str, pair: str) -> Key:
+    """The `form` key of a transport effect: the book's two passes, or the direct pair difference
+    (spam/pair_forms.py), which damps particle-scale noise."""
+    return Key(str, "gradient", f"gradient: the book's two passes, {book}; pair: the direct pair difference of "
+                                f"{pair}, which damps particle-scale noise (spam/pair_forms.py)",
+               choices=("gradient", "pair"))
+
+
 EFFECTS: dict[str, Effect] = {
     "pressure": Effect(
         "pressure force and compression work: the book's symmetric (P/rho^2)_i + (P/rho^2)_j [book 3.9], or the "
@@ -43,19 +51,14 @@ EFFECTS: dict[str, Effect] = {
         {"nu": Key(float, 0.0, "kinematic viscosity (eta = rho nu); give nu or eta", check=non_negative),
          "eta": Key(float, 0.0, "shear viscosity", check=non_negative),
          "lambda_": Key(float, float("nan"), "second viscosity; default -eta in 2D, -2 eta/3 in 3D (no bulk viscosity)"),
-         "form": Key(str, "gradient", "gradient: the book's two passes, grad v then div sigma [book 3.12]; pair: "
-                                      "the direct pair sum of Morris (1997) and Espanol-Revenga (2003), which "
-                                      "damps particle-scale noise (spam/pair_forms.py)",
-                     choices=("gradient", "pair"))},
+         "form": transport_form("grad v then div sigma [book 3.12]", "Morris (1997) and Espanol-Revenga (2003)")},
         needs=("grad_v",), adds=("acceleration", "energy_rate")),
     "heat_conduction": Effect(
         "Fourier heat flux Q = -kappa grad T, by the book's symmetric (Q/rho^2) divergence [book 2.5, 3.9, 5.8] or the "
         "pair difference",
         {"D_T": Key(float, 0.0, "thermal diffusivity (kappa = rho c_v D_T); give D_T or kappa", check=non_negative),
          "kappa": Key(float, 0.0, "thermal conductivity", check=non_negative),
-         "form": Key(str, "gradient", "gradient: the book's grad T then div Q [book 5.8]; pair: the direct pair "
-                                      "difference of Cleary and Monaghan (1999), which damps particle-scale noise",
-                     choices=("gradient", "pair"))},
+         "form": transport_form("grad T then div Q [book 5.8]", "Cleary and Monaghan (1999)")},
         needs=("grad_T", "temperature"), adds=("energy_rate",)),
     "gravity": Effect(
         "uniform gravitational acceleration, potential energy -m g.r [book 2.2, 3.14]",
