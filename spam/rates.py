@@ -151,6 +151,9 @@ class Rates:
         nb, count = self.cells.build(X, N)
         self.calls["neighbours"] += 1
         mass = self._extend("scalar", m.mass)
+        geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
+        # the wall each boundary point stands for, for the walls' energy budget [book 5.10]
+        source = m.boundaries.boundary_class(X, N - m.frozen, N) if with_energies and self.walled else None
 
         if m.continuity and not summed_density:
             rho = y[:, self.col_rho].copy()
@@ -257,12 +260,11 @@ class Rates:
             else:
                 shear = normal = EMPTY1
             kappa = self._conductivity(rho_all) if m.conduction_pair else EMPTY1
-            account = with_energies and self.walled
-            source = m.boundaries.boundary_class(X, N - m.frozen, N) if account else EMPTY1.astype(np.int64)
+            account = source is not None
             pair_heat, pair_work = (np.empty((N, 2 * D)), np.empty((N, 2 * D))) if account else (EMPTY2, EMPTY2)
             pair_forms(X, v_all, T_all if T_all is not None else EMPTY1, mass, rho_all, P_pair, shear, normal,
-                       kappa, nb, count, m.kernel, m.norm, m.h, self.periodic, self.length, self.shear_rate, source,
-                       acc, e_dot, pair_heat, pair_work)
+                       kappa, nb, count, *geometry, self.shear_rate,
+                       source if account else EMPTY1.astype(np.int64), acc, e_dot, pair_heat, pair_work)
             self.calls["pair_forms"] += 1
         if "torque_correction" in self.has and s_tensor.size:  # cancel the pair forces' torque [book 8.9]
             torque, magnitude = np.empty(N), np.empty(N)
@@ -299,8 +301,7 @@ class Rates:
         dy = np.empty((N, self.ncomp))
         dy[:, :D] = v_avg if "xsph" in self.has else v
         if m.shifting is not None:  # transport velocity and its convective corrections (spam/shifting.py)
-            shift = m.shifting.velocity(X, mass, rho_all, sound, nb, count, m.kernel, m.norm, self.periodic,
-                                        self.length, N)
+            shift = m.shifting.velocity(X, mass, rho_all, sound, nb, count, geometry, N)
             self.calls["shifting"] += 1
             dy[:, :D] += shift
             if m.shifting.correct:
@@ -325,7 +326,6 @@ class Rates:
         out = {"dy": dy, "rho": rho, "P": P[:N], "e": e_int[:N], "sound": sound[:N], "x": x, "v": v,
                "count": count}
         if with_energies and self.walled:
-            source = m.boundaries.boundary_class(X, N - m.frozen, N)
             heat, work = np.empty((N, 2 * D)), np.empty((N, 2 * D))
             passes.boundary_exchange(X, v_all, mass, s_iso, s_tensor, q, nb, count, m.kernel, m.norm, m.h,
                                      self.periodic, self.length, source, heat, work)

@@ -67,11 +67,10 @@ class Shifting:
         self.beta, self.h, self.w_dp = params.coefficient, h, w_dp
         self.correct = params.convective_correction
 
-    def velocity(self, X, mass_all, rho_all, sound, nb, count, kernel_kind, norm, periodic, length, n):
-        """dv_i = -beta h c_i grad C_i for the n moving particles."""
+    def velocity(self, X, mass_all, rho_all, sound, nb, count, geometry, n):
+        """dv_i = -beta h c_i grad C_i for the n moving particles; geometry = (kernel, norm, h, periodic, length)."""
         grad_C = np.empty((n, X.shape[1]))
-        concentration_gradient(X, mass_all, rho_all, nb, count, kernel_kind, norm, self.h, periodic, length,
-                               self.clump, self.power, self.w_dp, grad_C)
+        concentration_gradient(X, mass_all, rho_all, nb, count, *geometry, self.clump, self.power, self.w_dp, grad_C)
         return -(self.beta * self.h * sound[:n])[:, None] * grad_C
 
     @staticmethod
