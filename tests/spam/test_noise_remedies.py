@@ -13,8 +13,8 @@ VISCOUS = {"viscosity": {"nu": 0.3, "form": "pair"}}
 CONDUCTING = {"heat_conduction": {"D_T": 0.3, "form": "pair"}}
 
 
-def _rates(effects, **kw):
-    y, model, rates = solver.initial_state(load_scene(fluid(n=10, effects=effects, **kw)))
+def _rates(effects, n=10, **kw):
+    y, model, rates = solver.initial_state(load_scene(fluid(n=n, effects=effects, **kw)))
     return y, model, rates
 
 
@@ -127,3 +127,25 @@ def test_remedy_names_compose_and_touch_only_listed_effects():
     assert remedy_overrides("pair-viscosity", ["pressure", "viscosity"]) == ['effects.viscosity.form="pair"']
     with pytest.raises(ValueError, match="'nonsense' is not one of"):
         remedy_settings("recommended+nonsense")
+
+
+def test_difference_pressure_is_minus_the_pressure_gradient_over_density():
+    """On a regular lattice and a smooth pressure P = 1 + eps sin(k x), the difference force is -grad P / rho to
+    the kernel's second-order error [Monaghan 1992], and its work term is zero for a fluid at rest."""
+    from spam.pair_forms import pair_forms
+
+    n = 32
+    y, model, rates = _rates({"pressure": {"form": "difference"}}, n=n, eos="isothermal", displacement=0.0,
+                             velocity="zero")
+    f = rates.evaluate(y, 0.0)
+    x, rho, m = f["x"], f["rho"], model.mass
+    nb, count = rates.cells.build(x, x.shape[0])
+    k, eps = 2 * np.pi / n, 0.01
+    P = 1.0 + eps * np.sin(k * x[:, 0])
+    e0, e1 = np.zeros(0), np.zeros((0, 0))
+    acc, e_dot = np.zeros_like(x), np.zeros(rho.size)
+    pair_forms(x, np.zeros_like(x), e0, m, rho, P, e0, e0, e0, nb, count, model.kernel, model.norm, model.h,
+               rates.periodic, rates.length, 0.0, np.zeros(0, dtype=np.int64), acc, e_dot, e1, e1)
+    expected = -eps * k * np.cos(k * x[:, 0]) / rho
+    assert np.abs(acc[:, 0] - expected).max() < 0.025 * eps * k  # measured 1.7 % at k h = 0.59
+    assert np.abs(acc[:, 1]).max() < 1e-12 and np.abs(e_dot).max() == 0.0
