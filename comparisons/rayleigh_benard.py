@@ -38,7 +38,7 @@ COLUMNS = ("scene", "solver", "remedy", "walls", "sides", "start", "N", "h_dx", 
            "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
            "ke_history_difference", "velocity_l2", "temperature_l2", "nusselt_bottom", "nusselt_top",
            "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
-           "wall_seconds", "particle_updates_per_second", "git")
+           "zeroth_moment", "first_moment", "wall_seconds", "particle_updates_per_second", "git")
 
 
 # ---- the problem at each size --------------------------------------------------------------------
@@ -258,7 +258,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     """One SPAM run against the grid: the row of the comparison table, plus its KE history (book units)."""
     from comparisons.report import git_revision
     from spam import solver
-    from spam.diagnostics import energy_budget
+    from spam.diagnostics import energy_budget, moment_errors
 
     scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book, T_floor=T_floor, remedy=remedy)
     factory = from_grid(grid) if start == "grid" else solver.initial_state
@@ -291,6 +291,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
         "ke_drift": float((ke[-1] - ke[tail][0]) / ke_grid),
         "ke_history_difference": float(np.sqrt(np.mean((ke - history) ** 2)) / ke_grid),
         **compare_fields(fields, grid),
+        **moment_errors(result.rates, result.state, s["time"][-1]),
         "nusselt_bottom": float(np.mean(np.asarray(s["heat_y_lower"])[tail]) / walls_heat),
         "nusselt_top": float(-np.mean(np.asarray(s["heat_y_upper"])[tail]) / walls_heat),
         "energy_change": budget["energy_change"], "heat_in": budget["heat_y_lower"],
@@ -541,7 +542,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
         write()
         shown = ("solver", "remedy", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
                  "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2", "temperature_l2",
-                 "nusselt_bottom", "nusselt_top", "budget_residual", "wall_seconds", "particle_updates_per_second")
+                 "nusselt_bottom", "nusselt_top", "budget_residual", "zeroth_moment", "first_moment", "wall_seconds",
+                 "particle_updates_per_second")
         echo("\n" + markdown_table(rows, list(shown)))
         if report.get("fits"):
             echo("\n" + "\n".join(f["statement"] for f in report["fits"]))
@@ -554,6 +556,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     """Re-evaluate the field measures (L2 errors, smoothed-field KE) of the finished runs in `out` with the current
     code, from each run's final snapshot, and rewrite the rows; the runs themselves are not repeated."""
     from comparisons.report import write_csv, write_json
+    from spam.diagnostics import moment_errors
     from spam.solver import initial_state
 
     out = Path(out)
@@ -567,13 +570,16 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         if str(row.get("status", "")).startswith("blown-up"):
             continue
         scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
-                           T_floor=report.get("T_floor"))
+                           T_floor=report.get("T_floor"), remedy=row.get("remedy", "book"))
         _, _, rates = initial_state(scene)
         H = scene.domain.upper[1] - scene.domain.lower[1]
-        row.update(compare_fields(spam_on_grid(rates, state["y"], float(state["time"]), grid, H0 / H), grid))
+        t = float(state["time"])
+        row.update(compare_fields(spam_on_grid(rates, state["y"], t, grid, H0 / H), grid))
+        row.update(moment_errors(rates, state["y"], t))
         row["rescored_with"] = code_version()
         echo(f"{label}: velocity_l2 {row['velocity_l2']:.4g}, temperature_l2 {row['temperature_l2']:.4g}, "
-             f"ke_field_error {row['ke_field_error']:+.4g}")
+             f"ke_field_error {row['ke_field_error']:+.4g}, zeroth_moment {row['zeroth_moment']:.3g}, "
+             f"first_moment {row['first_moment']:.3g}")
     report["fits"] = fits(report["rows"])
     write_csv(out / "rows.csv", report["rows"])
     write_json(out / "comparison.json", report)

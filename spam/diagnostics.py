@@ -113,3 +113,15 @@ def energy_budget(series: dict) -> dict:
     exchanged = sum(v for k, v in out.items() if k.startswith(("heat_", "work_"))) + out["reflections"]
     out["residual"] = out["energy_change"] - exchanged
     return out
+
+
+def moment_errors(rates, y: np.ndarray, t: float) -> dict:
+    """How far the arrangement is from a lattice, as the pressure forces feel it: the RMS over the particles of
+    h |sum_j V_j grad_i w_ij| (the zeroth-moment error the symmetric pressure force multiplies by P, and the
+    difference form's energy equation by P v) and of |M_i - I| (the first-moment error the difference form
+    multiplies by grad P; spam/gradient_correction.py). Both are zero on a lattice and, at fixed h/dx, do not
+    shrink with N once the particles are disordered."""
+    zeroth, first = rates.kernel_moments(y, t)
+    dim = first.shape[1]
+    return {"zeroth_moment": float(np.sqrt(np.mean(np.sum(zeroth ** 2, axis=1))) * rates.m.h),
+            "first_moment": float(np.sqrt(np.mean(np.sum((first - np.eye(dim)) ** 2, axis=(1, 2)))))}

@@ -44,7 +44,17 @@ EFFECTS: dict[str, Effect] = {
                                      "density and temperature (book 5.4, 5.10); hydrostatic, the twin's pressure "
                                      "continued by rho g . (x_image - x_twin) (Adami, Hu and Adams 2012), which a "
                                      "dynamic temperature image cannot push below zero",
-                       choices=("state", "hydrostatic"))},
+                       choices=("state", "hydrostatic")),
+         "correction": Key(str, "none", "kernel-gradient correction of the difference form: none; kernel, "
+                                        "gradients multiplied by the inverse moment matrix so that a linear "
+                                        "pressure (hydrostatic) pushes exactly on any arrangement (Bonet and Lok "
+                                        "1999; spam/gradient_correction.py)",
+                           choices=("none", "kernel")),
+         "energy": Key(str, "galilean", "compression work of the difference form: galilean, -(P/rho) sum_j V_j "
+                                        "v_ji . grad w, invariant under a uniform velocity; conservative, the "
+                                        "force's adjoint -(P/rho) sum_j V_j (v_i + v_j) . grad w, total energy "
+                                        "exact, frame-dependent through the zeroth moment (spam/pair_forms.py)",
+                       choices=("galilean", "conservative"))},
         adds=("acceleration", "energy_rate")),
     "viscosity": Effect(
         "Newtonian viscous stress sigma = lambda div(v) I + eta (grad v + grad v^T), lambda = -eta (2D) [book 2.5]",

@@ -57,6 +57,8 @@ class Model:
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     pressure_difference: bool = False  # the difference form of the pressure force (spam/pair_forms.py)
     hydrostatic_images: bool = False  # mirror images carry the twin's pressure continued hydrostatically
+    pressure_correction: bool = False  # kernel-gradient correction of the difference form (gradient_correction.py)
+    pressure_conservative: bool = False  # the difference form's work as the force's adjoint (pair_forms.py)
     viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pair_forms.py)
     conduction_pair: bool = False  # heat conduction as the direct pair difference
     shifting: object = None  # spam.shifting.Shifting: the transport velocity against particle noise
@@ -149,6 +151,8 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     if "pressure" in eff:
         m.pressure_difference = eff.pressure.form == "difference"
         m.hydrostatic_images = eff.pressure.images == "hydrostatic"
+        m.pressure_correction = eff.pressure.correction == "kernel"
+        m.pressure_conservative = eff.pressure.energy == "conservative"
     if "viscosity" in eff:
         m.eta, m.nu = eff.viscosity.eta, eff.viscosity.nu
         lam = eff.viscosity.lambda_

@@ -10,6 +10,13 @@ removes. The difference form (Monaghan, Annu. Rev. Astron. Astrophys. 30, 1992, 
 
 feels only pressure differences, so a uniform pressure exerts no force on any arrangement. It gives up exact
 conservation: the pair forces are not antisymmetric, so momentum and energy drift at the discretisation error.
+With the kernel-gradient correction (spam/gradient_correction.py) a linear pressure is exact as well.
+
+No work term can be both: the one that conserves total energy with the difference force is its adjoint,
+de_i/dt = -(P_i / rho_i) sum_j V_j (v_i + v_j) . grad_i w_ij, which feels the absolute velocity through the
+arrangement's zeroth moment sum_j V_j grad_i w_ij (``energy = "conservative"``, for walled flows whose walls
+fix the frame); the Galilean-invariant one above leaves the energy open by P v . sum_j V_j grad_i w_ij
+(``energy = "galilean"``, the default).
 
 **Viscosity and conduction.**
 
@@ -42,10 +49,12 @@ from spam.neighbours import pair_vector
 
 
 @numba.njit(cache=True, parallel=True)
-def pair_forms(x, v, T, mass, rho, P, shear_coeff, normal_coeff, kappa, nb, count, kind, norm, h, periodic,
-               length, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
+def pair_forms(x, v, T, mass, rho, P, correction, conservative, shear_coeff, normal_coeff, kappa, nb, count, kind,
+               norm, h, periodic, length, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
     """Add the listed pair forms to acc and, where e_dot has rows, to the energy rate: the difference pressure
-    force and its work (P has zero length when off), the pair viscosity and its heating (shear_coeff = A_i,
+    force and its work (P has zero length when off; where `correction` has rows, with the corrected kernel
+    gradients L_i grad_i w_ij of spam/gradient_correction.py; `conservative`, the work that is the adjoint of the
+    force instead of the Galilean-invariant one), the pair viscosity and its heating (shear_coeff = A_i,
     normal_coeff = B_i per point, pair means taken; zero length when off), the pair conduction (kappa; T the
     temperature). A sheared box adds the stream velocity difference.
 
@@ -57,11 +66,13 @@ def pair_forms(x, v, T, mass, rho, P, shear_coeff, normal_coeff, kappa, nb, coun
     heat = kappa.size > 0
     viscous = shear_coeff.size > 0
     pressure = P.size > 0
+    corrected = correction.size > 0
     account = boundary_heat.size > 0
     for i in numba.prange(n):
         dx = np.empty(dim)
         dv = np.empty(dim)
         a_ij = np.empty(dim)
+        g = np.empty(dim)
         a_i = np.zeros(dim)
         edot = 0.0
         if account:
@@ -82,12 +93,22 @@ def pair_forms(x, v, T, mass, rho, P, shear_coeff, normal_coeff, kappa, nb, coun
             mech = 0.0
             q = 0.0
             if pressure:
+                for a in range(dim):  # grad_i w_ij, or L_i grad_i w_ij
+                    if corrected:
+                        g[a] = 0.0
+                        for b in range(dim):
+                            g[a] += correction[i, a, b] * dw_r * dx[b]
+                    else:
+                        g[a] = dw_r * dx[a]
                 dP = P[j] - P[i]
                 work = 0.0
                 for a in range(dim):
-                    a_ij[a] -= f * dP * dx[a]
-                    work += dv[a] * dx[a]
-                mech += P[i] / (rho[i] * rho[i]) * mass[j] * dw_r * work
+                    a_ij[a] -= mass[j] / (rho[i] * rho[j]) * dP * g[a]
+                    work += (-(v[i, a] + v[j, a]) if conservative else dv[a]) * g[a]
+                if corrected or conservative:  # -(P_i / rho_i) times the divergence sum_j V_j (...) . g
+                    mech += P[i] / rho[i] * mass[j] / rho[j] * work
+                else:
+                    mech += P[i] / (rho[i] * rho[i]) * mass[j] * work
             if viscous:
                 A = 0.5 * (shear_coeff[i] + shear_coeff[j])
                 B = 0.5 * (normal_coeff[i] + normal_coeff[j])

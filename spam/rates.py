@@ -22,6 +22,7 @@ from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
 from spam.model import Model
 from spam.neighbours import CellList, wrap
 from spam.core.solids.stress import deviator_rate, yield_and_fail
+from spam.gradient_correction import correction_matrices, kernel_moments
 from spam.pair_forms import pair_forms
 from spam.threads import threads_for
 
@@ -262,8 +263,14 @@ class Rates:
             kappa = self._conductivity(rho_all) if m.conduction_pair else EMPTY1
             account = source is not None
             pair_heat, pair_work = (np.empty((N, 2 * D)), np.empty((N, 2 * D))) if account else (EMPTY2, EMPTY2)
-            pair_forms(X, v_all, T_all if T_all is not None else EMPTY1, mass, rho_all, P_pair, shear, normal,
-                       kappa, nb, count, *geometry, self.shear_rate,
+            correction = EMPTY3
+            if m.pressure_correction:  # L_i = M_i^-1, first-order consistent pair gradients
+                first, correction = self._field("first_moments", (N, D, D)), self._field("correction", (N, D, D))
+                kernel_moments(X, mass, rho_all, nb, count, *geometry, EMPTY2, first)
+                correction_matrices(first, correction)
+                self.calls["gradient_correction"] += 1
+            pair_forms(X, v_all, T_all if T_all is not None else EMPTY1, mass, rho_all, P_pair, correction,
+                       m.pressure_conservative, shear, normal, kappa, nb, count, *geometry, self.shear_rate,
                        source if account else EMPTY1.astype(np.int64), acc, e_dot, pair_heat, pair_work)
             self.calls["pair_forms"] += 1
         if "torque_correction" in self.has and s_tensor.size:  # cancel the pair forces' torque [book 8.9]
@@ -348,6 +355,20 @@ class Rates:
         if T is not None:
             out["T"] = T
         return out
+
+    def kernel_moments(self, y: np.ndarray, t: float):
+        """The arrangement's zeroth and first kernel moments at each particle (spam/gradient_correction.py), the
+        errors a pressure feels on it: (N, D) and (N, D, D), zero and the identity on a lattice."""
+        m, D, N = self.m, self.D, y.shape[0]
+        x = self.positions(y, t)
+        X = np.concatenate([x, self.ghosts.build(x, t)]) if self.ghosts is not None else np.ascontiguousarray(x)
+        nb, count = self.cells.build(X, N)
+        mass = self._extend("scalar", m.mass)
+        rho = self.evaluate(y, t, summed_density=True)["rho"]
+        zeroth, first = np.empty((N, D)), np.empty((N, D, D))
+        kernel_moments(X, mass, self._extend("scalar", rho), nb, count, m.kernel, m.norm, m.h, self.periodic,
+                       self.length, zeroth, first)
+        return zeroth, first
 
     def __call__(self, y: np.ndarray, t: float) -> np.ndarray:
         return self.evaluate(y, t)["dy"]

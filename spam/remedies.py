@@ -10,6 +10,10 @@
 * ``shifting``: the delta+-SPH shifting velocity with its convective corrections (spam/shifting.py);
 * ``wendland-c4``: Wendland's C4 weight function instead of Lucy's (smoother pair forces, no pairing instability
   at large neighbour counts; Dehnen and Aly 2012), best with the joint limit's growing h/dx;
+* ``gradient-correction``: the difference pressure with kernel-gradient-corrected pair gradients
+  (spam/gradient_correction.py), exact for a linear (hydrostatic) pressure on any arrangement;
+* ``conservative-work``: the difference pressure with the work that conserves total energy with it (its
+  adjoint, frame-dependent; spam/pair_forms.py);
 * ``hydrostatic-images``: mirror images carry their twin's pressure continued hydrostatically instead of the
   pressure of their image temperature;
 * ``recommended``: difference-pressure, pair-viscosity and hydrostatic-images together, the set the verification
@@ -26,6 +30,8 @@ from __future__ import annotations
 REMEDIES: dict[str, dict] = {
     "book": {},
     "difference-pressure": {"effects.pressure.form": "difference"},
+    "gradient-correction": {"effects.pressure.form": "difference", "effects.pressure.correction": "kernel"},
+    "conservative-work": {"effects.pressure.form": "difference", "effects.pressure.energy": "conservative"},
     "hydrostatic-images": {"effects.pressure.images": "hydrostatic"},
     "pair-viscosity": {"effects.viscosity.form": "pair", "effects.heat_conduction.form": "pair"},
     "shifting": {"effects.particle_shifting": {}},

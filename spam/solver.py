@@ -332,6 +332,15 @@ def check(scene):
         raise SceneError("effect 'tensile_failure' tests the mean stress -P: list effect 'pressure' too")
     if "artificial_stress" in eff and "pressure" not in eff:
         raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
+    if "pressure" in eff and eff.pressure.correction != "none" and eff.pressure.form != "difference":
+        raise SceneError(f"key 'effects.pressure.correction' = {eff.pressure.correction!r}: corrects the difference "
+                         f"form; needs effects.pressure.form = 'difference' (got {eff.pressure.form!r})")
+    if "pressure" in eff and eff.pressure.energy == "conservative" and (
+            eff.pressure.form != "difference" or eff.pressure.correction != "none" or "sheared" in kinds):
+        raise SceneError(f"key 'effects.pressure.energy' = 'conservative': the adjoint work of the uncorrected "
+                         f"difference form in the lab frame; needs effects.pressure.form = 'difference', "
+                         f"correction = 'none' and no sheared boundary (got form {eff.pressure.form!r}, correction "
+                         f"{eff.pressure.correction!r}, boundaries {kinds!r})")
     if "particle_shifting" in eff and ("sheared" in kinds or "open" in kinds):
         raise SceneError(f"effect 'particle_shifting' pushes particles out through a free surface and is not "
                          f"defined in a sheared box: it needs periodic, mirror, fixed or reflecting boundaries "

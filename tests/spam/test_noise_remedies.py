@@ -65,8 +65,8 @@ def test_difference_pressure_feels_no_uniform_pressure_on_a_disordered_arrangeme
                   0.0, 1.0, np.zeros(0, dtype=np.bool_), e0, 4.0, 1.0, a_symmetric, e_symmetric, e0, e0,
                   np.zeros((0, 0, 0)))
     a_difference, e_difference = np.zeros_like(v), np.zeros(rho.size)
-    pair_forms(x, v, e0, m, rho, P, e0, e0, e0, nb, count, *args, 0.0, np.zeros(0, dtype=np.int64), a_difference,
-               e_difference, e1, e1)
+    pair_forms(x, v, e0, m, rho, P, np.zeros((0, 0, 0)), False, e0, e0, e0, nb, count, *args, 0.0,
+               np.zeros(0, dtype=np.int64), a_difference, e_difference, e1, e1)
     assert np.abs(a_symmetric).max() > 0.02
     assert np.abs(a_difference).max() == 0.0
 
@@ -144,8 +144,105 @@ def test_difference_pressure_is_minus_the_pressure_gradient_over_density():
     P = 1.0 + eps * np.sin(k * x[:, 0])
     e0, e1 = np.zeros(0), np.zeros((0, 0))
     acc, e_dot = np.zeros_like(x), np.zeros(rho.size)
-    pair_forms(x, np.zeros_like(x), e0, m, rho, P, e0, e0, e0, nb, count, model.kernel, model.norm, model.h,
-               rates.periodic, rates.length, 0.0, np.zeros(0, dtype=np.int64), acc, e_dot, e1, e1)
+    pair_forms(x, np.zeros_like(x), e0, m, rho, P, np.zeros((0, 0, 0)), False, e0, e0, e0, nb, count,
+               model.kernel, model.norm, model.h, rates.periodic, rates.length, 0.0, np.zeros(0, dtype=np.int64), acc,
+               e_dot, e1, e1)
     expected = -eps * k * np.cos(k * x[:, 0]) / rho
     assert np.abs(acc[:, 0] - expected).max() < 0.025 * eps * k  # measured 1.7 % at k h = 0.59
     assert np.abs(acc[:, 1]).max() < 1e-12 and np.abs(e_dot).max() == 0.0
+
+
+def _difference_force(rates, model, f, P, v, correction, conservative=False):
+    from spam.pair_forms import pair_forms
+
+    x, rho = f["x"], f["rho"]
+    nb, count = rates.cells.build(x, x.shape[0])
+    e0, e1 = np.zeros(0), np.zeros((0, 0))
+    acc, e_dot = np.zeros_like(x), np.zeros(rho.size)
+    pair_forms(x, v, e0, model.mass, rho, P, correction, conservative, e0, e0, e0, nb, count, model.kernel,
+               model.norm, model.h, rates.periodic, rates.length, 0.0, np.zeros(0, dtype=np.int64), acc, e_dot, e1, e1)
+    return acc, e_dot
+
+
+def test_kernel_gradient_correction_makes_a_linear_pressure_exact_on_a_disordered_arrangement():
+    """On a disordered arrangement the difference force carries the first-moment error (M_i - I) grad P, which
+    does not shrink with N at fixed h/dx; with L_i = M_i^-1 [Bonet and Lok 1999] a linear (hydrostatic) pressure
+    pushes exactly -grad P / rho and a uniform expansion v = x does exactly the work de/dt = -(P/rho) div v; a
+    smooth periodic pressure is pushed to about the lattice's second-order error (1.7 % at k h = 0.59)."""
+    from spam.gradient_correction import correction_matrices, kernel_moments
+
+    n = 32
+    y, model, rates = _rates({"pressure": {"form": "difference", "correction": "kernel"}}, n=n, eos="isothermal",
+                             displacement=0.25, velocity="zero")
+    f = rates.evaluate(y, 0.0)
+    x, rho = f["x"], f["rho"]
+    nb, count = rates.cells.build(x, x.shape[0])
+    first, L = np.empty((x.shape[0], 2, 2)), np.empty((x.shape[0], 2, 2))
+    kernel_moments(x, model.mass, rho, nb, count, model.kernel, model.norm, model.h, rates.periodic, rates.length,
+                   np.zeros((0, 0)), first)
+    correction_matrices(first, L)
+    none = np.zeros((0, 0, 0))
+    centre = x - x.mean(axis=0)
+    inner = np.abs(centre).max(axis=1) < n / 2 - model.h  # neighbourhoods that do not cross the periodic seam
+    g = 0.02
+    for name, correction in (("plain", none), ("corrected", L)):
+        acc, _ = _difference_force(rates, model, f, 1.0 + g * centre[:, 1], np.zeros_like(x), correction)
+        error = np.abs(acc[inner, 1] * rho[inner] + g).max() / g
+        assert error > 0.05 if name == "plain" else error < 1e-10
+    _, e_dot = _difference_force(rates, model, f, np.ones(rho.size), centre, L)
+    assert np.abs(e_dot[inner] * rho[inner] + 2.0).max() < 1e-10
+    k, eps = 2 * np.pi / n, 0.01
+    P = 1.0 + eps * np.sin(k * x[:, 0])
+    expected = -eps * k * np.cos(k * x[:, 0]) / rho
+    error = [np.abs(_difference_force(rates, model, f, P, np.zeros_like(x), c)[0][:, 0] - expected).max() / (eps * k)
+             for c in (none, L)]
+    assert error[0] > 0.1 and error[1] < 0.04  # measured 0.133 and 0.030
+
+
+def test_moment_errors_vanish_on_a_lattice_and_fall_with_h_on_a_disordered_one():
+    """The arrangement's kernel-moment errors (spam.diagnostics.moment_errors): zero zeroth moment and a first
+    moment within the lattice sum's error of the identity on a square lattice; for a fixed disorder (random
+    displacements of 0.2 dx) both fall as h/dx grows, the first at about second order in dx/h (measured 0.154,
+    0.065, 0.035, 0.021 at h/dx = 2, 3, 4, 5): the joint limit's cure, which a fixed h/dx never reaches."""
+    from comparisons.convergence import observed_order
+    from spam.diagnostics import moment_errors
+
+    def errors(h, displacement):
+        y, _, rates = _rates({"pressure": {}}, n=24, h=h, displacement=displacement, eos="isothermal",
+                             velocity="zero")
+        return moment_errors(rates, y, 0.0)
+
+    lattice = errors(3.0, 0.0)
+    assert lattice["zeroth_moment"] < 1e-14 and lattice["first_moment"] < 0.005  # measured 0.0030
+    hs = [2.0, 3.0, 4.0, 5.0]
+    first = [errors(h, 0.2)["first_moment"] for h in hs]
+    assert all(a > b for a, b in zip(first, first[1:])) and first[1] > 10 * lattice["first_moment"]
+    fit = observed_order(hs, first)
+    assert 1.6 < fit["order"] < 2.6
+
+
+def test_gradient_correction_is_computed_only_when_listed_and_only_for_the_difference_form():
+    """Simulate only what the scene calls for: no moments, no correction matrices without the key; the
+    correction of the symmetric form is refused with the key, the value and what it needs."""
+    from spam.core.scene.schema import SceneError
+
+    for correction, calls in (("none", 0), ("kernel", 1)):
+        y, _, rates = _rates({"pressure": {"form": "difference", "correction": correction}})
+        rates(y, 0.0)
+        assert rates.calls["gradient_correction"] == calls
+        assert ("correction" in rates.allocated) == bool(calls)
+    with pytest.raises(SceneError, match="'effects.pressure.correction' = 'kernel'.*needs effects.pressure.form"):
+        load_scene(fluid(effects={"pressure": {"correction": "kernel"}}))
+
+
+@pytest.mark.parametrize("energy", ["galilean", "conservative"])
+def test_difference_pressure_work_conserves_energy_only_in_its_adjoint_form(energy):
+    """With the difference force, the Galilean-invariant work -(P/rho) sum_j V_j v_ji . grad w leaves the total
+    energy open by about P v . sum_j V_j grad w on a disordered arrangement; its adjoint -(P/rho) sum_j V_j
+    (v_i + v_j) . grad w closes it to round-off (spam/pair_forms.py)."""
+    y, model, rates = _rates({"pressure": {"form": "difference", "energy": energy}}, displacement=0.3)
+    dy = rates(y, 0.0)
+    m, v, a, e_dot = model.mass, y[:, 2:4], dy[:, 2:4], dy[:, 4]
+    power = float((m * ((v * a).sum(axis=1) + e_dot)).sum())
+    scale = float((m * np.abs(e_dot)).sum())
+    assert abs(power) / scale < 1e-14 if energy == "conservative" else abs(power) / scale > 1e-3

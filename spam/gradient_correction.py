@@ -1,0 +1,65 @@
+"""Kernel-gradient correction: pair gradients exact for linear fields on any arrangement, beyond the book.
+
+The difference-form pressure force -(1/rho_i) sum_j V_j (P_j - P_i) grad_i w_ij (spam/pair_forms.py) is free of
+the zeroth-moment error, but not of the first: on a disordered arrangement the moment matrix
+
+    M_i = sum_j V_j grad_i w_ij (x_j - x_i)^T,    V_j = m_j / rho_j,
+
+is not the identity it is on a lattice (sum_j V_j (w'/r) r_ij r_ij = -I), and a linear pressure, the
+hydrostatic rho g y of a stratified layer above all, pushes with an error (M_i - I) grad P that no N removes at
+fixed h/dx. Multiplying each particle's kernel gradients by L_i = M_i^-1 (Randles and Libersky, Comput. Methods
+Appl. Mech. Eng. 139, 1996; Bonet and Lok, Comput. Methods Appl. Mech. Eng. 180, 1999) makes the pair gradient
+and divergence exact for every linear field: the pressure force for a hydrostatic pressure and the compression
+work for a uniform expansion. What it gives up: the corrected pair forces are no more antisymmetric than the
+difference form's, so momentum and energy are conserved only to the discretisation error. Where M_i is nearly
+singular (a particle with too few neighbours on one side, e.g. at a free surface) L_i falls back to the
+identity, the uncorrected gradient.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from spam.kernels import kernel
+from spam.neighbours import pair_vector
+
+SINGULAR = 0.1  # |det M_i| below which a particle keeps its uncorrected gradient (det M = 1 on a lattice)
+
+
+@numba.njit(cache=True, parallel=True)
+def kernel_moments(x, mass, rho, nb, count, kind, norm, h, periodic, length, zeroth, first):
+    """The arrangement's kernel moments at the first len(first) points, images and wall particles included as
+    neighbours: first[i] = M_i = sum_j V_j grad_i w_ij (x_j - x_i)^T (the identity on a lattice) and, where zeroth
+    has rows, zeroth[i] = sum_j V_j grad_i w_ij (zero on a lattice), V_j = m_j / rho_j."""
+    n, dim = first.shape[0], first.shape[1]
+    with_zeroth = zeroth.size > 0
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        M = np.zeros((dim, dim))
+        z = np.zeros(dim)
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
+            if r2 == 0.0:
+                continue
+            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+            f = mass[j] / rho[j] * dw_r  # V_j grad_i w_ij = f (x_i - x_j), and x_j - x_i = -dx
+            for a in range(dim):
+                z[a] += f * dx[a]
+                for b in range(dim):
+                    M[a, b] -= f * dx[a] * dx[b]
+        first[i] = M
+        if with_zeroth:
+            zeroth[i] = z
+
+
+@numba.njit(cache=True, parallel=True)
+def correction_matrices(first, L):
+    """L_i = M_i^-1 from the first moments of `kernel_moments`; the identity where |det M_i| < SINGULAR."""
+    n, dim = L.shape[0], L.shape[1]
+    for i in numba.prange(n):
+        if abs(np.linalg.det(first[i])) < SINGULAR:
+            L[i] = np.eye(dim)
+        else:
+            L[i] = np.linalg.inv(first[i])
