@@ -1,0 +1,88 @@
+"""Which term stops a Rayleigh-Benard comparison from converging: each SPAM term measured on the particle
+arrangement the convection itself made (the final snapshot of every run of a finished comparison), against the
+same term on the run's start.
+
+* the arrangement's kernel-moment errors (`spam.diagnostics:moment_errors`): the first moment times grad P = rho g
+  is the spurious force of the difference pressure, per unit mass a fraction `first_moment` of g;
+* the viscous and conduction operators on a smooth mode u_x = U sin(k y), T' = eps sin(k y) (k = 2 pi / H) in the
+  interior: their rate against -nu k^2 and -D_T k^2 (1 = exact), the viscosity and diffusivity the particles
+  really have.
+
+    python -m comparisons.diagnose runs/readme/compare-N-recommended
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def transport_rate(scene, y: np.ndarray, effect: str) -> float:
+    """The rate of a smooth mode sin(k y) under `effect` alone (viscosity or heat_conduction), over the interior
+    particles more than 2 h from every wall, in units of its continuum rate -coefficient k^2."""
+    from spam.solver import initial_state
+
+    others = {f"effects.{name}": False for name in ("pressure", "gravity", "viscosity", "heat_conduction")
+              if name != effect and name in scene.effects}
+    alone = scene.replace(others)
+    _, model, rates = initial_state(alone)
+    lower, upper, h = np.asarray(scene.domain.lower), np.asarray(scene.domain.upper), scene.resolution.h
+    H = upper[1] - lower[1]
+    k = 2.0 * np.pi / H
+    inner = np.all((y[:, :2] > lower + 2 * h) & (y[:, :2] < upper - 2 * h), axis=1)
+    mode = np.sin(k * (y[:, 1] - lower[1]))
+    y = y.copy()
+    y[:, 2:4] = 0.0
+    if effect == "viscosity":
+        y[:, 2] = 0.01 * mode
+        rate, column, coefficient = rates(y, 0.0)[:, 2], y[:, 2], scene.effects.viscosity.nu
+    else:  # the linear response of dT/dt to T' on top of the state's own temperature
+        before = (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e]
+        column = 0.01 * mode
+        y[:, rates.col_e] += column / (model.gamma - 1.0)
+        rate = (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e] - before
+        coefficient = scene.effects.heat_conduction.D_T
+    return float((rate[inner] * column[inner]).sum() / (column[inner] ** 2).sum()) / (-k * k * coefficient)
+
+
+def diagnose(out: Path, echo=print) -> list[dict]:
+    """One row per finished SPAM run of the comparison in `out`: moment errors and transport rates at its start
+    and at its end."""
+    from comparisons.rayleigh_benard import spam_scene
+    from comparisons.report import markdown_table
+    from spam.diagnostics import moment_errors
+    from spam.solver import initial_state
+
+    report = json.loads((Path(out) / "comparison.json").read_text())
+    rows = []
+    for label, folder in report["run_dirs"].items():
+        run = json.loads((Path(out) / folder / "result.json").read_text())
+        row = next(r for r in report["rows"] if r["scene"] == run["provenance"]["scene"]["scene"]["scene"]["name"])
+        if str(row.get("status", "")).startswith("blown-up"):
+            continue
+        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
+                           T_floor=report.get("T_floor"), remedy=row.get("remedy", "book"))
+        _, _, rates = initial_state(scene)
+        for when, snapshot in (("start", run["snapshots"][0]), ("end", run["snapshots"][-1])):
+            state = np.load(Path(out) / folder / snapshot["npz"])
+            y, t = state["y"], float(state["time"])
+            rows.append({"run": label, "when": when, "ke_field_error": row["ke_field_error"],
+                         **moment_errors(rates, y, t),
+                         "viscous_rate": transport_rate(scene, y, "viscosity"),
+                         "conduction_rate": transport_rate(scene, y, "heat_conduction")})
+    echo(markdown_table(rows))
+    return rows
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m comparisons.diagnose", description=__doc__.split("\n\n")[0])
+    p.add_argument("out", help="folder of a finished `spamcv compare rayleigh-benard` run")
+    diagnose(Path(p.parse_args(argv).out))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,28 @@
+"""The term-by-term diagnosis of a comparison (comparisons/diagnose.py): its measures are right where the answer
+is known."""
+
+import numpy as np
+import pytest
+
+from comparisons.diagnose import transport_rate
+from comparisons.verify.flows import FLOWS
+from spam.diagnostics import moment_errors
+from spam.solver import initial_state
+
+
+@pytest.mark.parametrize("remedy", ["book", "recommended"])
+def test_transport_rates_converge_to_the_continuum_rates_on_a_lattice(remedy):
+    """On the conducting rest state's square lattice (h = 3) a smooth mode sin(2 pi y / H) decays at nu k^2 and
+    D_T k^2 to the kernel's error, which falls at about second order in H (measured -5.3 % and -1.7 % at H = 25
+    and 50 for the book's gradient form, -1.5 % and -0.5 % for the pair form); the lattice's moment errors are
+    the lattice sums' (zeroth moment zero, first 0.003)."""
+    errors = []
+    for n in (25, 50):
+        scene = FLOWS["rest-state"].scene(n, 3.0, remedy, "dynamic")
+        y, _, rates = initial_state(scene)
+        rates_of = [transport_rate(scene, y, effect) for effect in ("viscosity", "heat_conduction")]
+        assert rates_of[0] == pytest.approx(rates_of[1], abs=1e-10)  # the same operator for both fields
+        errors.append(1.0 - rates_of[0])
+        moments = moment_errors(rates, y, 0.0)
+        assert moments["zeroth_moment"] < 1e-14 and moments["first_moment"] < 0.004
+    assert 0.0 < errors[1] < 0.02 and np.log2(errors[0] / errors[1]) > 1.3
