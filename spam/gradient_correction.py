@@ -56,10 +56,31 @@ def kernel_moments(x, mass, rho, nb, count, kind, norm, h, periodic, length, zer
 
 @numba.njit(cache=True, parallel=True)
 def correction_matrices(first, L):
-    """L_i = M_i^-1 from the first moments of `kernel_moments`; the identity where |det M_i| < SINGULAR."""
+    """L_i = M_i^-1 from the first moments of `kernel_moments` (explicit inverses, D <= 3); the identity where
+    |det M_i| < SINGULAR."""
     n, dim = L.shape[0], L.shape[1]
     for i in numba.prange(n):
-        if abs(np.linalg.det(first[i])) < SINGULAR:
-            L[i] = np.eye(dim)
+        M = first[i]
+        if dim == 1:
+            det = M[0, 0]
+        elif dim == 2:
+            det = M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]
         else:
-            L[i] = np.linalg.inv(first[i])
+            det = (M[0, 0] * (M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]) - M[0, 1] * (M[1, 0] * M[2, 2] - M[1, 2] * M[2, 0])
+                   + M[0, 2] * (M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0]))
+        for a in range(dim):
+            for b in range(dim):
+                L[i, a, b] = 1.0 if a == b else 0.0
+        if abs(det) < SINGULAR:
+            continue
+        if dim == 1:
+            L[i, 0, 0] = 1.0 / det
+        elif dim == 2:
+            L[i, 0, 0], L[i, 0, 1] = M[1, 1] / det, -M[0, 1] / det
+            L[i, 1, 0], L[i, 1, 1] = -M[1, 0] / det, M[0, 0] / det
+        else:
+            for a in range(3):  # cofactors: L_ab = C_ba / det
+                for b in range(3):
+                    r0, r1 = (b + 1) % 3, (b + 2) % 3
+                    c0, c1 = (a + 1) % 3, (a + 2) % 3
+                    L[i, a, b] = (M[r0, c0] * M[r1, c1] - M[r0, c1] * M[r1, c0]) / det

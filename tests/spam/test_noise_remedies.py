@@ -246,3 +246,18 @@ def test_difference_pressure_work_conserves_energy_only_in_its_adjoint_form(ener
     power = float((m * ((v * a).sum(axis=1) + e_dot)).sum())
     scale = float((m * np.abs(e_dot)).sum())
     assert abs(power) / scale < 1e-14 if energy == "conservative" else abs(power) / scale > 1e-3
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_correction_matrices_are_the_inverse_moments_or_the_identity_where_singular(dim):
+    from spam.gradient_correction import SINGULAR, correction_matrices
+
+    rng = np.random.default_rng(1)
+    M = np.eye(dim)[None] + 0.3 * rng.standard_normal((200, dim, dim))
+    M[0] = 0.5 * SINGULAR ** (1.0 / dim) * np.eye(dim)  # nearly singular: keeps the uncorrected gradient
+    L = np.empty_like(M)
+    correction_matrices(M, L)
+    ok = np.abs(np.linalg.det(M)) >= SINGULAR
+    assert not ok[0] and ok.sum() > 100
+    assert np.abs(L[ok] - np.linalg.inv(M[ok])).max() < 1e-12
+    assert np.array_equal(L[~ok], np.broadcast_to(np.eye(dim), L[~ok].shape))
