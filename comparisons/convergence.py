@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+MIN_ORDER = 0.1  # a fitted order below this is an error that does not fall, however small its uncertainty
+
 
 def observed_order(x, err) -> dict:
     """Fit |err| = C x^(-p) (x = N^(1/2), a resolution): p, its standard error from the least-squares fit, and
@@ -25,7 +27,8 @@ def observed_order(x, err) -> dict:
         resid = np.log(err) - A @ coef
         s2 = float(resid @ resid) / (x.size - 2)
         out["order_sigma"] = float(np.sqrt(s2 * np.linalg.inv(A.T @ A)[1, 1]))
-        out["converges"] = bool(out["order"] - 2.0 * out["order_sigma"] > 0) and not crosses
+        # an error that stays put (a lattice sum's at fixed h/dx) fits p = 0 exactly: that is no convergence
+        out["converges"] = bool(out["order"] - 2.0 * out["order_sigma"] > 0 and out["order"] > MIN_ORDER) and not crosses
     if x.size >= 4:
         from scipy.optimize import curve_fit
 

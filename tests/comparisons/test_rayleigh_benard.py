@@ -69,6 +69,8 @@ def test_observed_order_and_floor():
     assert floored["floor"] == pytest.approx(0.02, rel=1e-6) and floored["order_with_floor"] == pytest.approx(1.5)
     flat = rb.observed_order(x[:3], [0.3, 0.31, 0.29])
     assert not flat["converges"]
+    constant = rb.observed_order(x[:3], 0.0042 * x[:3] ** -1e-9)  # p = 1e-9 +- 1e-16 is no order
+    assert not constant["converges"]
     assert "does not converge" in rb.verdict("ke", flat)
     assert "too few" in rb.verdict("ke", rb.observed_order(x[:2], [0.2, 0.1]))
     crossing = rb.observed_order(x[:3], [-0.9, -0.2, 0.15])
