@@ -33,6 +33,9 @@ FIGURES: dict[str, tuple[str, str]] = {
                 "boundary constructions: fixed particles, static and dynamic mirrors (book 5.10)"),
     "fig5.12": ("comparisons.figures.rayleigh_benard:figure_5_12",
                 "kinetic-energy histories of the grid and the two mirror treatments (book 5.10)"),
+    "fig6.4": ("comparisons.figures.stability:figure_6_4", "kinetic energy and frequency of the 1D Lucy chain, h = 2, 5 (book 6.11)"),
+    "fig6.5": ("comparisons.figures.stability:figure_6_5", "instability of the square Lucy-fluid lattice, h = 4 (book 6.11)"),
+    "fig6.6": ("comparisons.figures.stability:figure_6_6", "instability of the triangular Lucy-fluid lattice, h = 2 (book 6.11)"),
     "fig6.1": ("comparisons.figures.grid:figure_6_1", "coexisting two-roll and four-roll Rayleigh-Benard states (book 6.2)"),
 }
 
