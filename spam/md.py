@@ -15,7 +15,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from spam import solver as spam_solver
+from spam import lyapunov, solver as spam_solver
 from spam.kernels import KERNELS, kernel, normalisation
 from spam.model import boundaries_from_scene, windows_of
 from spam.projectile import attach
@@ -41,12 +41,17 @@ SCHEMA = {
     },
     "effects": Table({k: EFFECTS[k].schema for k in ("gravity", "damping", "body_force_windows")},
                      "external forces"),
+    "fixed": {"positions": Key(list, [], "immobile particles (after the mobile ones) that act through the same "
+                                         "potential, e.g. the scatterers of book 1.3: [[x, y], ...]", item=list)},
 }
 
 
 @numba.njit(cache=True, parallel=True)
-def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, norm, h, pm, pn, acc, energy, virial):
-    """a_i = -(1/m_i) sum_j phi'(r_ij) r_ij / r_ij; energy_i = 1/2 sum_j phi; virial_i = 1/2 sum_j r_ij F_ij."""
+def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, norm, h, pm, pn, first_fixed, acc,
+                energy, virial):
+    """a_i = -(1/m_i) sum_j phi'(r_ij) r_ij / r_ij; energy_i = 1/2 sum_j phi; virial_i = 1/2 sum_j r_ij F_ij.
+    Particles from `first_fixed` on are held in place: no acceleration, and a mobile particle carries the whole
+    energy of its pairs with them."""
     n, dim = acc.shape
     sig2 = sigma * sigma
     for i in numba.prange(n):
@@ -55,7 +60,7 @@ def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, n
         e_i = 0.0
         if virial.size:
             virial[i, :, :] = 0.0
-        for k in range(count[i]):
+        for k in range(count[i] if i < first_fixed else 0):
             j = nb[i, k]
             r2 = pair_vector(x, i, j, dim, periodic, length, dx)
             if kind == 0:
@@ -72,7 +77,7 @@ def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, n
                     continue
                 phi = eps * (pm * u ** pn - pn * u ** pm) / (pn - pm)
                 minus_dphi_r = 2.0 * eps * pn * pm / ((pn - pm) * sig2) * (u ** (pn - 1.0) - u ** (pm - 1.0))
-            e_i += 0.5 * phi
+            e_i += phi if j >= first_fixed else 0.5 * phi
             for a in range(dim):
                 f = minus_dphi_r * dx[a]
                 a_i[a] += f / mass[i]
@@ -87,8 +92,10 @@ def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, n
 class PairRates:
     """Newton's equations for pair potentials, with the interface of `spam.rates.Rates`."""
 
-    def __init__(self, scene, n):
+    def __init__(self, scene, n, fixed=0):
+        """n particles, the last `fixed` of them held in place."""
         pot = scene.potential
+        self.fixed = fixed
         self.b = boundaries_from_scene(scene)
         self.D = scene.domain.dimension
         self.mass = np.full(n, scene.material.mass)
@@ -125,7 +132,7 @@ class PairRates:
         acc, energy = np.empty((N, D)), np.empty(N)
         virial = np.empty((N, D, D)) if with_energies else np.zeros((0, 0, 0))
         pair_forces(x, self.mass, nb, count, self.periodic, self.length, self.kind, self.eps, self.sigma,
-                    self.kkind, self.norm, self.h, self.pm, self.pn, acc, energy, virial)
+                    self.kkind, self.norm, self.h, self.pm, self.pn, N - self.fixed, acc, energy, virial)
         self.calls["forces"] += 1
         if self.gravity is not None:
             acc += self.gravity
@@ -152,7 +159,8 @@ class _MDModel:
     def __init__(self, rates):
         self.mass, self.boundaries, self.dim, self.gravity = rates.mass, rates.b, rates.D, rates.gravity
         self.n, self.h = rates.mass.size, rates.range
-        self.n_mobile, self.frozen = self.n, 0
+        self.frozen = rates.fixed
+        self.n_mobile = self.n - self.frozen
 
 
 def range_of(potential) -> float:
@@ -174,16 +182,24 @@ def check(scene):
             raise SceneError(f"potential range {cutoff!r} exceeds half the periodic box along {'xyz'[a]} ({L / 2!r})")
     if "gravity" in scene.effects and len(scene.effects.gravity.g) != dim:
         raise SceneError(f"key 'effects.gravity.g' = {scene.effects.gravity.g!r}: expected {dim} numbers")
+    for p in scene.fixed.positions:
+        if len(p) != dim or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in p):
+            raise SceneError(f"key 'fixed.positions' = {scene.fixed.positions!r}: expected [x, ...] lists of {dim} "
+                             f"numbers")
     t = scene.time
     if (t.steps > 0) == (t.t_end > 0):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
+    lyapunov.check(scene, spam_solver.steps_of(scene))
 
 
 def initial_state(scene):
+    """Mobile particles as the scene's initial table places them, then the fixed ones at rest."""
     uniform = spam_solver._random(scene)
     x = spam_solver.initial_positions(scene, uniform)
     v = spam_solver.initial_velocities(scene, x, uniform)
-    rates = PairRates(scene, x.shape[0])
+    fixed = np.asarray(scene.fixed.positions, dtype=float).reshape(-1, x.shape[1])
+    x, v = np.concatenate([x, fixed]), np.concatenate([v, np.zeros_like(fixed)])
+    rates = PairRates(scene, x.shape[0], fixed=fixed.shape[0])
     rates.reference_x = x[:, 0].copy()
     model = _MDModel(rates)
     return attach(scene, np.concatenate([x, v], axis=1), model, rates, rates.mass)

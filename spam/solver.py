@@ -12,6 +12,7 @@ from spam.core.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, square, triangular
+from spam import lyapunov
 from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
 from spam.projectile import SCHEMA as PROJECTILE, attach
@@ -101,6 +102,8 @@ SCHEMA = {
     },
     "projectile": PROJECTILE,
     "effects": Table(effect_schemas(), "physical terms, one table each"),
+    "diagnostics": Table({"lyapunov": lyapunov.SCHEMA}, "measurements beyond the conserved quantities, each made "
+                                                        "only when listed (lyapunov: book 6.8)"),
 }
 
 
@@ -305,6 +308,7 @@ def check(scene):
     t = scene.time
     if (t.steps > 0) == (t.t_end > 0):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
+    lyapunov.check(scene, steps_of(scene))
     ini = scene.initial
     if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
         raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
@@ -377,16 +381,23 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         resolution["kernel"] = scene.resolution.kernel
     result = Result(solver_name, scene, out_dir, resolution=resolution)
     clock = {"t": 0.0, "y": y}
+    twin = None
+    if "lyapunov" in scene.diagnostics:  # a second trajectory with its own right-hand side [book 6.8]
+        _, twin_model, twin_rates = state_factory(scene)
+        twin = lyapunov.Twin(scene.diagnostics.lyapunov, y.copy(), twin_model, twin_rates, step, dt)
 
     def advance():
         y_new = step(rates, clock["y"], clock["t"], dt)
         clock["t"] += dt
         clock["y"] = rates.post_step(y_new, clock["t"])
+        if twin is not None:
+            twin.advance(clock["y"], clock["t"])
 
     def observe():
         fields = rates.evaluate(clock["y"], clock["t"], with_energies=True)
         clock["fields"] = fields
-        return {"time": clock["t"], **diagnostics(model, fields)}
+        extra = {"lyapunov_exponent": twin.running()} if twin is not None else {}
+        return {"time": clock["t"], **diagnostics(model, fields), **extra}
 
     def state():
         return {"y": clock["y"].copy(), "time": clock["t"]}
@@ -411,6 +422,8 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
               observe_every=scene.output.every, snapshot_every=scene.output.snapshots,
               clock=lambda: clock["t"], progress=progress, label=scene.name)
     result.final = {k: v[-1] for k, v in result.series.items()}
+    if twin is not None:
+        result.final["lyapunov"] = twin.summary()
     evaluations = rates.calls["forces"]
     updates = evaluations * model.n_mobile  # the fluid's updates; fixed wall particles are overhead
     result.counters = {"passes": dict(rates.calls), "allocated": sorted(rates.allocated),
@@ -443,6 +456,10 @@ def table(result) -> list[dict]:
     elif "total_energy" in s and s["total_energy"][0]:
         rows.append({"quantity": "relative energy drift", "initial": 0.0,
                      "final": (s["total_energy"][-1] - s["total_energy"][0]) / abs(s["total_energy"][0])})
+    if "lyapunov" in result.final:
+        ly = result.final["lyapunov"]
+        rows.append({"quantity": "largest Lyapunov exponent +- standard error", "initial": "",
+                     "final": f"{ly['exponent']:.4g} +- {ly['standard_error']:.2g}"})
     rows.append({"quantity": "particle-updates per second", "initial": "",
                  "final": result.counters.get("particle_updates_per_second", float("nan"))})
     return rows

@@ -1,0 +1,63 @@
+"""The largest Lyapunov exponent from a twin trajectory held at a fixed separation [book 6.7, 6.8]: exact on the
+linear dynamics of an unstable lattice, the book's "about 3" for the 16-particle MD of 1.9, and a
+`[diagnostics.lyapunov]` table that is validated and costs nothing when a scene does not list it."""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from comparisons.solvers import load_scene
+from spam import lattice_stability, md, solver
+from spam.core.scene import SceneError
+
+TRIANGULAR = "book-6.11-lattice-triangular"
+
+
+def test_twin_exponent_is_the_linear_growth_of_an_unstable_lattice():
+    """Book 6.11 triangular lattice at rest on its sites (an unstable equilibrium): the twin, 1e-9 away, follows
+    the harmonic dynamics d/dt (u, v) = (v, -K u) exactly, so its averaged growth over [10, 40] is
+    ln |exp(40 A) d0| - ln |exp(10 A) d0| over 30, which tends to the fastest imaginary frequency 0.410."""
+    changes = {"initial.displacement": 0.0, "time.dt": 0.05, "time.t_end": 40.0,
+               "diagnostics.lyapunov": {"separation": 1e-9, "transient": 10.0, "interval": 10, "seed": 3}}
+    scene = load_scene(TRIANGULAR, changes)
+    ly = solver.run(scene, progress=False).final["lyapunov"]
+    K = lattice_stability.dynamical_matrix(scene)
+    n = K.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, np.zeros((n, n))]])
+    start = np.random.default_rng(3).standard_normal((n // 2, 4))  # the twin's offset: (x, y, v_x, v_y) rows
+    d0 = np.concatenate([start[:, :2].ravel(), start[:, 2:].ravel()])
+    grow = [np.log(np.linalg.norm(expm(t * A) @ d0)) for t in (10.0, 40.0)]
+    assert ly["exponent"] == pytest.approx((grow[1] - grow[0]) / 30.0, rel=2e-3)
+    assert 0.35 < ly["exponent"] < lattice_stability.harmonic_analysis(scene)["growth_rate"]
+
+
+def test_sixteen_particle_md_exponent_is_about_three():
+    """Book 1.9: "the largest Lyapunov exponent is about 3" (E = 16, RK4 dt = 0.002, to t = 12); ours
+    2.96 +- 0.14 (block standard error) with the twin at 1e-7."""
+    scene = load_scene("book-1.9-molecular-dynamics",
+                       {"diagnostics.lyapunov": {"separation": 1e-7, "transient": 1.0}})
+    ly = md.run(scene, progress=False).final["lyapunov"]
+    assert ly["exponent"] == pytest.approx(3.0, abs=0.3)
+    assert 0.0 < ly["standard_error"] < 0.3
+    assert ly["averaged_time"] == pytest.approx(11.0)
+
+
+def test_lyapunov_is_computed_only_when_listed():
+    scene = load_scene("book-1.9-molecular-dynamics", {"time.t_end": 0.2, "output.every": 10})
+    r = md.run(scene, progress=False)
+    assert "lyapunov" not in r.final and "lyapunov_exponent" not in r.series
+    listed = md.run(scene.replace({"diagnostics.lyapunov": {}}), progress=False)
+    assert set(listed.final["lyapunov"]) >= {"exponent", "standard_error"}
+    assert len(listed.series["lyapunov_exponent"]) == len(r.series["time"])
+    assert listed.series["kinetic_energy"] == r.series["kinetic_energy"]  # the twin leaves the run alone
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"diagnostics.lyapunov": {"spacing": 1.0}}, "unknown key 'diagnostics.lyapunov.spacing'"),
+    ({"diagnostics.lyapunov": {"separation": -1.0}}, "diagnostics.lyapunov.separation"),
+    ({"diagnostics.lyapunov": {"blocks": 50, "interval": 100}, "time.t_end": 1.0}, "fewer than blocks = 50"),
+    ({"diagnostics.lyapunov": {"transient": 20.0}}, "renormalisation intervals after the transient"),
+])
+def test_lyapunov_keys_are_validated(changes, message):
+    with pytest.raises(SceneError, match=message):
+        load_scene("book-1.9-molecular-dynamics", changes)
