@@ -61,3 +61,20 @@ def test_lyapunov_is_computed_only_when_listed():
 def test_lyapunov_keys_are_validated(changes, message):
     with pytest.raises(SceneError, match=message):
         load_scene("book-1.9-molecular-dynamics", changes)
+
+
+def test_scatterer_exponent_at_the_book_separation_short_run():
+    """Book 1.3, 6.8: the twin held at 10 000 times the initial separation; to t = 20 (dt = 0.002) the exponent is
+    of the book's order, 1.4-2.6 (the long run below pins it)."""
+    scene = load_scene("book-1.3-scatterer", {"time.t_end": 20.0, "time.dt": 0.002})
+    r = md.run(scene, progress=False)
+    assert 1.4 < r.final["lyapunov"]["exponent"] < 2.6
+    assert abs(r.series["total_energy"][-1] - 1.0) < 1e-6
+
+
+@pytest.mark.slow
+def test_scatterer_exponent_to_t_200():
+    """Book 6.8 (Fig. 6.3): "appears to be nearing 2.5". To t = 200 with the book's dt = 0.001 and separation the
+    periodic scatterer lattice gives 1.95 +- 0.08: about 20 % below the book (SPEC B.1b computed 2.05)."""
+    ly = md.run(load_scene("book-1.3-scatterer", {"time.t_end": 200.0}), progress=False).final["lyapunov"]
+    assert 1.7 < ly["exponent"] < 2.3 and ly["standard_error"] < 0.15
