@@ -2,8 +2,8 @@
 `spamcv reproduce fig7.6`.
 
 The block expands into four times its area. From the particles' unwrapped paths (snapshots a few steps apart,
-nearest-image increments) a run measures when the expansion front first reaches the box edge |x| = L/2, where it
-meets its periodic image (ideal vacuum front: 2c/(gamma - 1) = 4 for gamma = 2, c = 2, so at t ~ 3 for the book's
+nearest-image increments) a run measures when the expansion front (the farthest particle) first comes within 1 % of
+the box edge |x| = L/2, where it meets its periodic image (ideal vacuum front: 2c/(gamma - 1) = 4 for gamma = 2, c = 2, so at t ~ 3 for the book's
 block), the front speed before that, and at the end the fraction of particles that have crossed into their
 image's half of the plane (interpenetration: plain SPAM lets the fronts pass through each other, Monaghan's
 averaged velocities do not [book 8.4]), with the energy and momentum errors.
@@ -41,8 +41,9 @@ def run(changes: dict | None = None, snapshots: int = 2) -> dict:
     paths = np.array(paths)
     front = np.abs(paths).max(axis=(1, 2))  # the farthest any particle has got from the centre along an axis
     edge = half[0]
-    reached = np.flatnonzero(front >= edge)
-    t_meet = float(np.interp(edge, front[:reached[0] + 1], times[:reached[0] + 1])) if reached.size else np.nan
+    meet = 0.99 * edge  # XSPH stops the front just short of the edge: within 1 % counts as met
+    reached = np.flatnonzero(front >= meet)
+    t_meet = float(np.interp(meet, front[:reached[0] + 1], times[:reached[0] + 1])) if reached.size else np.nan
     start = front[0]
     moving = (front > start + 0.1 * (edge - start)) & (front < start + 0.9 * (edge - start))
     speed = float(np.polyfit(times[moving], front[moving], 1)[0]) if moving.sum() >= 2 else np.nan
