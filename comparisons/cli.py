@@ -1,4 +1,5 @@
-"""`spamcv`: run scenes, benchmarks, comparisons and book figures from the command line."""
+"""`spamcv`: run scenes, benchmarks, comparisons, book figures and the hard stability cases from the command
+line."""
 
 from __future__ import annotations
 
@@ -80,6 +81,17 @@ def cmd_reproduce(args) -> int:
         print(f"\n{name}: {FIGURES[name][1]}")
         print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
         print(f"wrote {out / 'summary.json'}")
+    return 0
+
+
+def cmd_stability(args) -> int:
+    from comparisons.report import markdown_table
+    from comparisons.stability import COLUMNS, stability_table
+
+    _threads(args.threads)
+    out = Path(args.out or Path("runs") / ("stability-quick" if args.quick else "stability"))
+    print(markdown_table(stability_table(args.quick, out), COLUMNS))
+    print(f"wrote {out / 'stability.csv'}, {out / 'stability.json'}")
     return 0
 
 
@@ -271,6 +283,16 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
     f.add_argument("--list", action="store_true", help="list the figures")
     f.set_defaults(func=cmd_reproduce)
+
+    s = sub.add_parser("stability", help="the hard cases of chapters 6-8: stable or not, conservation, cost",
+                       description="Run the lattice-stability (book 6.11), tensile-instability (8.3), free-expansion "
+                                   "(7.8, 8.4) and Lyapunov (1.9, 6.8) cases; print one row per run (verdict beside "
+                                   "the book's, time reached / asked, energy and momentum errors, dt, wall time, the "
+                                   "measure behind the verdict) and write DIR/stability.csv and DIR/stability.json.")
+    s.add_argument("--quick", action="store_true", help="the short CI variants (about a minute)")
+    s.add_argument("--out", metavar="DIR", help="output folder (default runs/stability, runs/stability-quick)")
+    s.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    s.set_defaults(func=cmd_stability)
     return p
 
 

@@ -102,4 +102,4 @@ def run(scene, snapshots: int = 10, progress: bool = False) -> dict:
             "harmonic_frequency": float(np.sqrt(u0 @ K @ u0 / (u0 @ u0))),
             "rms_displacement": float(np.sqrt((u[-1] ** 2).sum(axis=1).mean())),
             "snapshot_times": np.array([s["time"] for s in result.snapshots]), "displacements": u,
-            "sites": sites, "wall_seconds": result.wall_seconds}
+            "sites": sites, "wall_seconds": result.wall_seconds, "result": result}

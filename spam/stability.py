@@ -46,4 +46,4 @@ def run(remedy: str = "none", seed: float = 1.6e-5, overrides=(), progress=False
     t, ke = np.asarray(result.series["time"]), np.asarray(result.series["kinetic_energy"])
     return {"remedy": remedy, "seed": seed, "time": t, "kinetic_energy": ke, "growth_rate": growth_rate(t, ke),
             "growth": float(ke.max() / ke[0]), "final_growth": float(ke[-1] / ke[0]),
-            "wall_seconds": result.wall_seconds}
+            "wall_seconds": result.wall_seconds, "result": result}

@@ -94,7 +94,8 @@ def test_blow_up_keeps_the_last_good_state(tmp_path, capsys):
 def test_every_subcommand_has_help(capsys):
     import pytest
 
-    for cmd in (["--help"], ["run", "--help"], ["bench", "--help"], ["reproduce", "--help"], ["scene", "--help"]):
+    for cmd in (["--help"], ["run", "--help"], ["bench", "--help"], ["reproduce", "--help"], ["scene", "--help"],
+                ["stability", "--help"]):
         with pytest.raises(SystemExit) as e:
             main(cmd)
         assert e.value.code == 0

@@ -56,7 +56,7 @@ def run(changes: dict | None = None, snapshots: int = 2) -> dict:
             "momentum_error": float(np.hypot(s["momentum_x"], s["momentum_y"]).max() / mass),
             "rho_range": (float(s["rho_min"][-1]), float(s["rho_max"][-1])), "times": times, "front": front,
             "x0": frames[0], "x": frames[-1], "edge": edge, "t_end": float(times[-1]),
-            "wall_seconds": r.wall_seconds}
+            "wall_seconds": r.wall_seconds, "result": r}
 
 
 def figure_7_6(out: Path, quick: bool) -> list[dict]:

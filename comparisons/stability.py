@@ -1,0 +1,100 @@
+"""`spamcv stability`: the hard cases of chapters 6-8 in one table [book 6.8, 6.11, 7.8, 8.3, 8.4].
+
+One row per run: the verdict (stable, unstable, interpenetrating, ...) beside the book's, the time reached
+against the time asked, the energy and momentum errors (max |E - E0| / |E0|, max |P - P0| / M; fixed scatterers
+exert external forces), the time step, the wall time, and the measure behind the
+verdict. --quick shortens the runs (the CI variants); every case is a scene in data/scenes/.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.report import write_csv, write_json
+from comparisons.solvers import load_scene
+from spam.core.result import SimulationError
+
+COLUMNS = ["case", "book", "book verdict", "ours", "t reached / asked", "energy error", "momentum error", "dt",
+           "wall s", "measure"]
+
+
+def _row(case, section, book, verdict, result, measure) -> dict:
+    s = result.series
+    energy = np.asarray(s["total_energy"])
+    p = np.array([s[k] for k in ("momentum_x", "momentum_y", "momentum_z") if k in s])
+    mass = float(np.asarray(result.model.mass[:result.model.n_mobile]).sum())
+    momentum = float(np.sqrt(((p - p[:, :1]) ** 2).sum(axis=0)).max() / mass)
+    asked = result.resolution["steps"] * result.resolution["dt"]
+    return {"case": case, "book": section, "book verdict": book, "ours": verdict,
+            "t reached / asked": f"{s['time'][-1]:.4g} / {asked:.4g}",
+            "energy error": float(np.abs(energy - energy[0]).max() / abs(energy[0])),
+            "momentum error": "external forces" if result.model.frozen else momentum, "dt": result.resolution["dt"],
+            "wall s": round(result.wall_seconds, 1), "measure": measure}
+
+
+def _lattices(quick: bool):
+    from spam import lattice_stability
+
+    cases = [("chain h = 2", "book-6.11-lattice-chain", {"resolution.h": 2.0}, "stable"),
+             ("chain h = 5", "book-6.11-lattice-chain", {"resolution.h": 5.0}, "stable"),
+             ("square 12 x 12, h = 4", "book-6.11-lattice-square", {}, "unstable"),
+             ("triangular 144, h = 2", "book-6.11-lattice-triangular", {}, "unstable")]
+    for label, name, changes, book in cases:
+        r = lattice_stability.run(load_scene(name, {**changes, **({"time.t_end": 50.0} if quick else {})}))
+        yield _row(f"lattice, {label}", "6.11", book, "stable" if r["stable"] else "unstable", r["result"],
+                   f"largest KE / (E - E_lattice) = {r['energy_release']:.3g}, rms displacement "
+                   f"{r['rms_displacement']:.3g}")
+
+
+def _tensile(quick: bool):
+    from spam import stability
+
+    for remedy in (("none", "artificial_stress") if quick else tuple(stability.REMEDIES)):
+        r = stability.run(remedy, overrides=["time.t_end=100.0"] if quick else ())
+        verdict = "unstable" if r["growth"] > 100 else "held" if r["growth"] <= 1 + 1e-9 else "slowed"
+        yield _row(f"tensile instability, remedy {remedy}", "8.3", "unstable" if remedy == "none" else "remedied",
+                   verdict, r["result"], f"KE growth x{r['growth']:.3g}, rate {r['growth_rate']:.3g}")
+
+
+def _expansion(quick: bool):
+    from comparisons.figures import expansion
+
+    base = expansion.SMALL if quick else {}
+    for label, extra, book in (("plain SPAM", {}, "interpenetrates"), ("XSPH", {"effects.xsph": {}}, "sharp")):
+        r = expansion.run({**base, **extra})
+        yield _row(f"free expansion, {label}", "7.8, 8.4", book,
+                   "interpenetrates" if r["interpenetration"] > 0 else "sharp", r["result"],
+                   f"{r['interpenetration']:.3g} of the particles in their image's half; front meets its image at "
+                   f"t = {r['meet_time']:.3g}")
+
+
+def _lyapunov(quick: bool):
+    from spam import md
+
+    cases = [("16-particle MD", "1.9", "book-1.9-molecular-dynamics",
+              {"diagnostics.lyapunov": {"separation": 1e-7, "transient": 1.0}}, 3.0),
+             ("scatterer", "1.3, 6.8", "book-1.3-scatterer",
+              {"time.t_end": 20.0, "time.dt": 0.002} if quick else {}, 2.5)]
+    for label, section, name, changes, book in cases:
+        r = md.run(load_scene(name, changes), progress=False)
+        ly = r.final["lyapunov"]
+        yield _row(f"Lyapunov, {label}", section, f"chaotic, lambda_1 ~ {book:g}", "chaotic" if ly["exponent"] > 0
+                   else "regular", r, f"lambda_1 = {ly['exponent']:.3g} +- {ly['standard_error']:.2g}")
+
+
+GROUPS = (_lattices, _tensile, _expansion, _lyapunov)
+
+
+def stability_table(quick: bool, out: Path) -> list[dict]:
+    """Run every case; write DIR/stability.csv and DIR/stability.json."""
+    rows = []
+    for group in GROUPS:
+        try:
+            rows += list(group(quick))
+        except SimulationError as exc:  # a run that blew up is a row too
+            rows.append({"case": group.__name__.strip("_"), "ours": "blown-up", "measure": str(exc)})
+    write_csv(out / "stability.csv", rows)
+    write_json(out / "stability.json", {"quick": quick, "rows": rows})
+    return rows

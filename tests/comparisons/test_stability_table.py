@@ -1,0 +1,17 @@
+"""`spamcv stability`: one row per hard case with the verdict beside the book's, the time reached against the time
+asked and the conservation errors, written to CSV and JSON (here the free-expansion group, book 7.8 and 8.4)."""
+
+import json
+
+from comparisons import stability
+
+
+def test_stability_table_rows_and_files(tmp_path, monkeypatch):
+    monkeypatch.setattr(stability, "GROUPS", (stability._expansion,))
+    rows = stability.stability_table(quick=True, out=tmp_path)
+    assert [r["ours"] for r in rows] == [r["book verdict"] for r in rows] == ["interpenetrates", "sharp"]
+    assert all(r["t reached / asked"] == "4 / 4" for r in rows)
+    assert rows[0]["energy error"] < 1e-6 and max(r["momentum error"] for r in rows) < 1e-12
+    assert set(stability.COLUMNS) <= set(rows[0])
+    assert json.loads((tmp_path / "stability.json").read_text())["rows"][1]["ours"] == "sharp"
+    assert (tmp_path / "stability.csv").read_text().startswith("case,")
