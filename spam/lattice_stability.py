@@ -11,8 +11,9 @@ A run starts from the lattice at rest with random displacements and measures, fr
   excitation E - E_lattice; the unstable ones release lattice energy, so KE exceeds it;
 * the vibration frequency omega = v_rms / u_rms, omega^2 = <sum v^2> / <sum u^2> (time averages, u the
   displacement from the site), which for harmonic motion from rest is the Rayleigh quotient u0.K.u0 / u0.u0 of the
-  initial displacement, of expectation the Einstein frequency omega_E^2 = mean omega^2 = -w''(0) + O(h^-4) ~ 15/h^3
-  in 1D (the book's omega ~ sqrt(w'') ~ h^(-3/2));
+  initial displacement, of expectation the Einstein frequency omega_E^2 = mean omega^2; on the unit 1D chain
+  omega_E^2 = 15 (h - 1) / h^4 at integer h, the book's -w''(0) = 15/h^3 (omega ~ sqrt(w'') ~ h^(-3/2)) times
+  1 - 1/h;
 * the energy drift max |E - E0| / |E0| (book: ten digits).
 """
 

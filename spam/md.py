@@ -140,6 +140,8 @@ class PairRates:
             acc[:, 0] += self.windows.acceleration(self.reference_x, t)
         if self.tau:
             acc -= v / self.tau
+        if self.fixed:  # held in place against the external forces too
+            acc[N - self.fixed:] = 0.0
         dy = np.concatenate([v, acc], axis=1)
         return {"dy": dy, "x": x, "v": v, "e": energy / self.mass, "count": count, "virial": virial,
                 "core_energy": np.zeros(0), "mirror_energy": np.zeros(0)}

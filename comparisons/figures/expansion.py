@@ -2,10 +2,10 @@
 `spamcv reproduce fig7.6`.
 
 The block expands into four times its area. From the particles' unwrapped paths (snapshots a few steps apart,
-nearest-image increments) a run measures when the expansion front (the farthest particle) first comes within 1 % of
-the box edge |x| = L/2, where it meets its periodic image (ideal vacuum front: 2c/(gamma - 1) = 4 for gamma = 2, c = 2, so at t ~ 3 for the book's
-block), the front speed before that, and at the end the fraction of particles that have crossed into their
-image's half of the plane (interpenetration: plain SPAM lets the fronts pass through each other, Monaghan's
+nearest-image increments) a run measures when the expansion front (the farthest particle) first comes within 1 %
+of the box edge |x| = L/2, where it meets its periodic image (ideal vacuum front: 2c/(gamma - 1) = 4 for
+gamma = 2, c = 2, so at t ~ 3 for the book's block), the front speed before that, and at the end the fraction of
+particles that have crossed into their image's half of the plane (interpenetration: plain SPAM lets the fronts pass through each other, Monaghan's
 averaged velocities do not [book 8.4]), with the energy and momentum errors.
 """
 

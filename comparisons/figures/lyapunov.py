@@ -7,6 +7,7 @@ error (spam/lyapunov.py).
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,9 @@ from comparisons.figures.plot import curves
 from comparisons.report import book_entry
 from comparisons.solvers import load_scene
 from spam import md
+from spam.core.paths import REFERENCE
 
+BOOK = json.loads((REFERENCE / "book-6.json").read_text())
 BOOK_SEPARATION = 1e4 * np.hypot(1e-5, 1e-5)
 
 
@@ -35,14 +38,17 @@ def figure_6_3(out: Path, quick: bool) -> list[dict]:
         label = f"separation {sep:.2g}"
         lines[label] = (t, running)
         rows += [{"separation": sep, "time": a, "running_exponent": b} for a, b in zip(t, running)]
-        entries.append(book_entry(f"scatterer (book 1.3), {label}: lambda_1 to t = {t[-1]:g}", 2.5, ly["exponent"],
+        entries.append(book_entry(f"scatterer (book 1.3), {label}: lambda_1 to t = {t[-1]:g}",
+                                  BOOK["lyapunov_6_8"]["largest_exponent"], ly["exponent"],
                                   f"+- {ly['standard_error']:.2g} (standard error of {ly['blocks']} blocks); "
                                   f"book: 'appears to be nearing 2.5'"))
     curves(out / "fig6.3-running-exponent.png", lines, "t", "running lambda_1",
-           "Book 6.8: one particle among fixed scatterers", rows=rows, marks={"book: nearing 2.5": 2.5})
+           "Book 6.8: one particle among fixed scatterers", rows=rows,
+           marks={"book: nearing 2.5": BOOK["lyapunov_6_8"]["largest_exponent"]})
     _, _, ly = _exponent("book-1.9-molecular-dynamics",
                          {"diagnostics.lyapunov": {}, "diagnostics.lyapunov.separation": 1e-7,
                           "diagnostics.lyapunov.transient": 1.0}, out)
-    entries.append(book_entry("16-particle MD (book 1.9): lambda_1 to t = 12", 3.0, ly["exponent"],
+    entries.append(book_entry("16-particle MD (book 1.9): lambda_1 to t = 12", BOOK["lyapunov_1_9"]["largest_exponent"],
+                              ly["exponent"],
                               f"+- {ly['standard_error']:.2g}; book: 'about 3'"))
     return entries

@@ -7,6 +7,7 @@ of the pair potential w (spam/lattice_stability.py) and with the book's words.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,10 @@ from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry
 from comparisons.solvers import load_scene
 from spam import lattice_stability
+from spam.core.paths import REFERENCE
 
-BOOK_DIGITS = 10  # "the total energy is conserved with ten-digit accuracy" [book 6.11]
+BOOK = json.loads((REFERENCE / "book-6.json").read_text())["lattice_stability_6_11"]
+BOOK_DIGITS = BOOK["energy_digits"]  # "the total energy is conserved with ten-digit accuracy" [book 6.11]
 SEEDS = (611, 612, 613, 614, 615, 616, 617, 618)
 
 

@@ -3,11 +3,17 @@ The 1D chain is stable at h = 2 and 5, the 12 x 12 square lattice at h = 4 and t
 not; the total energy is conserved to ten digits. The runs are checked against the lattice dynamics of the pair
 potential w (spam/lattice_stability.py)."""
 
+import json
+
 import numpy as np
 import pytest
 
 from comparisons.solvers import load_scene
 from spam import lattice_stability
+from spam.core.paths import REFERENCE
+
+BOOK = json.loads((REFERENCE / "book-6.json").read_text())["lattice_stability_6_11"]
+TEN_DIGITS = 10.0 ** -BOOK["energy_digits"]
 
 CHAIN, SQUARE, TRIANGULAR = (f"book-6.11-lattice-{k}" for k in ("chain", "square", "triangular"))
 
@@ -17,6 +23,13 @@ def chains():
     return {h: lattice_stability.run(load_scene(CHAIN, {"resolution.h": h})) for h in (2.0, 5.0)}
 
 
+def test_scenes_are_the_books():
+    for name in (CHAIN, SQUARE, TRIANGULAR):
+        scene = load_scene(name)
+        assert scene.initial.displacement == BOOK["displacement"] and scene.time.t_end == BOOK["t_end"]
+        assert scene.material.eos == "polytropic" and scene.material.B0 == scene.material.rho0 == 1.0
+
+
 @pytest.mark.parametrize("h", [2.0, 5.0])
 def test_chain_is_stable_and_conserves_energy_to_ten_digits(chains, h):
     """Book 6.11, Fig. 6.4: no growth; the kinetic energy never exceeds the excitation E - E_lattice (it would if
@@ -24,7 +37,7 @@ def test_chain_is_stable_and_conserves_energy_to_ten_digits(chains, h):
     r = chains[h]
     assert r["stable"] and 0.5 < r["energy_release"] <= 1.0
     assert r["rms_displacement"] < 0.05
-    assert r["energy_drift"] < 1e-10
+    assert r["energy_drift"] < TEN_DIGITS
     assert lattice_stability.harmonic_analysis(load_scene(CHAIN, {"resolution.h": h}))["unstable_modes"] == 0
 
 
@@ -53,7 +66,7 @@ def test_square_and_triangular_lattices_are_unstable(name, t_end, modes):
     r = lattice_stability.run(scene)
     assert not r["stable"] and r["energy_release"] > 2.0
     assert r["rms_displacement"] > 0.3
-    assert r["energy_drift"] < 1e-10
+    assert r["energy_drift"] < TEN_DIGITS
     assert lattice_stability.harmonic_analysis(scene)["unstable_modes"] == modes
 
 

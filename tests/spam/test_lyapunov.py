@@ -2,14 +2,18 @@
 linear dynamics of an unstable lattice, the book's "about 3" for the 16-particle MD of 1.9, and a
 `[diagnostics.lyapunov]` table that is validated and costs nothing when a scene does not list it."""
 
+import json
+
 import numpy as np
 import pytest
 from scipy.linalg import expm
 
 from comparisons.solvers import load_scene
 from spam import lattice_stability, md, solver
+from spam.core.paths import REFERENCE
 from spam.core.scene import SceneError
 
+BOOK = json.loads((REFERENCE / "book-6.json").read_text())
 TRIANGULAR = "book-6.11-lattice-triangular"
 
 
@@ -37,7 +41,7 @@ def test_sixteen_particle_md_exponent_is_about_three():
     scene = load_scene("book-1.9-molecular-dynamics",
                        {"diagnostics.lyapunov": {"separation": 1e-7, "transient": 1.0}})
     ly = md.run(scene, progress=False).final["lyapunov"]
-    assert ly["exponent"] == pytest.approx(3.0, abs=0.3)
+    assert ly["exponent"] == pytest.approx(BOOK["lyapunov_1_9"]["largest_exponent"], abs=0.3)
     assert 0.0 < ly["standard_error"] < 0.3
     assert ly["averaged_time"] == pytest.approx(11.0)
 
@@ -68,7 +72,7 @@ def test_scatterer_exponent_at_the_book_separation_short_run():
     of the book's order, 1.4-2.6 (the long run below pins it)."""
     scene = load_scene("book-1.3-scatterer", {"time.t_end": 20.0, "time.dt": 0.002})
     r = md.run(scene, progress=False)
-    assert 1.4 < r.final["lyapunov"]["exponent"] < 2.6
+    assert 1.4 < r.final["lyapunov"]["exponent"] < BOOK["lyapunov_6_8"]["largest_exponent"] + 0.1
     assert abs(r.series["total_energy"][-1] - 1.0) < 1e-6
 
 
@@ -77,4 +81,4 @@ def test_scatterer_exponent_to_t_200():
     """Book 6.8 (Fig. 6.3): "appears to be nearing 2.5". To t = 200 with the book's dt = 0.001 and separation the
     periodic scatterer lattice gives 1.95 +- 0.08: about 20 % below the book (SPEC B.1b computed 2.05)."""
     ly = md.run(load_scene("book-1.3-scatterer", {"time.t_end": 200.0}), progress=False).final["lyapunov"]
-    assert 1.7 < ly["exponent"] < 2.3 and ly["standard_error"] < 0.15
+    assert 1.7 < ly["exponent"] < 0.92 * BOOK["lyapunov_6_8"]["largest_exponent"] and ly["standard_error"] < 0.15
