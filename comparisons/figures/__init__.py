@@ -16,6 +16,7 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig3.7": ("comparisons.figures.particles:figure_3_7", "adiabatic atmosphere density profiles, SPAM = MD (book 3.14)"),
     "fig3.8": ("comparisons.figures.particles:figure_3_8", "isothermal atmosphere density profile (book 3.15)"),
     "fig5.9": ("comparisons.figures.particles:figure_5_9", "shear stress and energy of the sheared Lucy fluid (book 5.9)"),
+    "fig7.6": ("comparisons.figures.expansion:figure_7_6", "free expansion of a Lucy-fluid block, plain SPAM and XSPH (book 7.8, 8.4)"),
     "fig8.3": ("comparisons.figures.particles:figure_8_3", "tensile instability of a stretched lattice and its remedies (book 8.3)"),
     "fig9.1": ("comparisons.figures.fe:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
     "fig9.7": ("comparisons.figures.fe:figure_9_7", "FE penetration of a plate by a rigid ball (book 9.10)"),
@@ -33,6 +34,10 @@ FIGURES: dict[str, tuple[str, str]] = {
                 "boundary constructions: fixed particles, static and dynamic mirrors (book 5.10)"),
     "fig5.12": ("comparisons.figures.rayleigh_benard:figure_5_12",
                 "kinetic-energy histories of the grid and the two mirror treatments (book 5.10)"),
+    "fig6.3": ("comparisons.figures.lyapunov:figure_6_3", "largest Lyapunov exponents: the 1.3 scatterer, the 1.9 MD (book 6.8)"),
+    "fig6.4": ("comparisons.figures.stability:figure_6_4", "kinetic energy and frequency of the 1D Lucy chain, h = 2, 5 (book 6.11)"),
+    "fig6.5": ("comparisons.figures.stability:figure_6_5", "instability of the square Lucy-fluid lattice, h = 4 (book 6.11)"),
+    "fig6.6": ("comparisons.figures.stability:figure_6_6", "instability of the triangular Lucy-fluid lattice, h = 2 (book 6.11)"),
     "fig6.1": ("comparisons.figures.grid:figure_6_1", "coexisting two-roll and four-roll Rayleigh-Benard states (book 6.2)"),
 }
 
