@@ -21,7 +21,8 @@ SUITES = {
 
 
 def main(args) -> int:
-    from comparisons.report import markdown_table, write_json
+    from comparisons.report import markdown_table
+    from spam.core.jsonio import write_json
     from spam.core.result import provenance
 
     chosen = args.only or list(SUITES)

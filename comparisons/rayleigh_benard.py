@@ -483,7 +483,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
             remedies=("book",)) -> dict:
     """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
-    from comparisons.report import markdown_table, write_csv, write_json
+    from comparisons.report import markdown_table, write_csv
+    from spam.core.jsonio import write_json
     from spam.core.result import SimulationError, provenance
 
     out = Path(out)
@@ -553,11 +554,13 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
 def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     """Re-evaluate the field measures (L2 errors, smoothed-field KE) of the finished runs in `out` with the current
     code, from each run's final snapshot, and rewrite the rows; the runs themselves are not repeated."""
-    from comparisons.report import write_csv, write_json
+    from comparisons.report import write_csv
+    from spam.core.jsonio import nan_for_null, write_json
     from spam.solver import initial_state
 
     out = Path(out)
     report = json.loads((out / "comparison.json").read_text())
+    report["rows"] = nan_for_null(report["rows"])
     grid = grid_reference(report["grid"]["sides"], report["grid"]["nx"], cache=out / "cache", progress=progress)
     for label, folder in report["run_dirs"].items():
         run = json.loads((out / folder / "result.json").read_text())

@@ -259,7 +259,8 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     """FE at each element size in `fe_element` (the finest is the reference), then SPAM at each spacing dx and
     each h/dx; rows written after each run (Ctrl-C keeps them)."""
     h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
-    from comparisons.report import markdown_table, write_csv, write_json
+    from comparisons.report import markdown_table, write_csv
+    from spam.core.jsonio import write_json
     from spam.core.result import provenance
 
     out = Path(out)
@@ -304,10 +305,12 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
 def rescore(out: Path, echo=print) -> dict:
     """Recompute the differences, curve differences and fits of a finished comparison from its comparison.json
     (the stored rows and curves; no new runs)."""
-    from comparisons.report import markdown_table, write_csv, write_json
+    from comparisons.report import markdown_table, write_csv
+    from spam.core.jsonio import nan_for_null, write_json
 
     out = Path(out)
     report = json.loads((out / "comparison.json").read_text())
+    report["rows"] = nan_for_null(report["rows"])
     problem, rows, curves = report["problem"], report["rows"], report["curves"]
     for r in rows:
         if "neck_position" in r:

@@ -48,7 +48,7 @@ def figure_function(name: str):
 def make(name: str, out: Path, quick: bool) -> list[dict]:
     """Make figure `name` in `out`: its PNGs and CSVs, and summary.json listing every quantity compared with the
     book as {name, book, ours, relative_difference} with the provenance."""
-    from comparisons.report import write_json
+    from spam.core.jsonio import write_json
     from spam.core.result import provenance
 
     out = Path(out)

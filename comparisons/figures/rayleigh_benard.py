@@ -15,6 +15,7 @@ import numpy as np
 from comparisons import rayleigh_benard as rb
 from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry, write_csv
+from spam.core.jsonio import nan_for_null
 
 MIRRORS = ("static", "dynamic")
 
@@ -27,6 +28,7 @@ def book_runs(out: Path, quick: bool) -> tuple[dict, Path]:
     done = target / "comparison.json"
     if done.is_file():
         report = json.loads(done.read_text())
+        report["rows"] = nan_for_null(report["rows"])
         have = {r["walls"] for r in report["rows"] if r["solver"] == "spam" and r["N"] == rb.rb_n(N)}
         if report["t_book"] == t_book and report["start"] == "rest" and have >= set(MIRRORS):
             return report, target

@@ -81,7 +81,8 @@ def orders(rows: list[dict]) -> list[dict]:
 def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, walls=None,
            out=Path("runs/verify"), echo=print, progress=True) -> dict:
     """Run the sweep (skipping runs already in out/rows.jsonl) and write the tables; returns {rows, orders}."""
-    from comparisons.report import markdown_table, write_csv, write_json
+    from comparisons.report import markdown_table, write_csv
+    from spam.core.jsonio import dumps, nan_for_null, write_json
     from spam.core.result import provenance
 
     out = Path(out)
@@ -91,7 +92,7 @@ def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, wal
     if log.exists():
         for line in log.read_text().splitlines():
             if line.strip():
-                r = json.loads(line)
+                (r,) = nan_for_null([json.loads(line)])
                 done[_key(r)] = r
     plan = []
     for name in flows:
@@ -109,7 +110,7 @@ def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, wal
             if key not in done:
                 done[key] = run_case(flow, n, h_dx, remedy, rule)
                 with log.open("a") as f:
-                    f.write(json.dumps(done[key]) + "\n")
+                    f.write(dumps(done[key], indent=None) + "\n")
             rows.append({**done[key], "path": path})
             bar.update(1)
     fits = orders(rows)

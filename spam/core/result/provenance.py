@@ -1,4 +1,4 @@
-"""What produced a result: code version, thread count, machine, time."""
+"""What produced a result: code version, command line, library versions, thread count, machine, process, time."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import datetime
 import os
 import platform
 import subprocess
+import sys
 from functools import lru_cache
 from importlib import metadata
 
@@ -28,6 +29,27 @@ def code_version() -> str:
             return "unknown"
 
 
+#: the command line of this process, as the command-line tool was given it (`record_command`); else sys.argv
+_COMMAND: list[str] = []
+
+
+def record_command(argv) -> None:
+    """Remember the command line the tool was started with (its own argv, which tests pass without sys.argv)."""
+    _COMMAND[:] = ["spamcv", *argv]
+
+
+@lru_cache(maxsize=1)
+def library_versions() -> dict:
+    """Versions of the numerical libraries a result depends on."""
+    out = {}
+    for name in ("numpy", "numba", "scipy"):
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = None
+    return out
+
+
 def threads() -> int:
     import numba
 
@@ -38,10 +60,14 @@ def provenance(scene=None, **extra) -> dict:
     """Provenance block for result.json and every CSV/JSON row."""
     info = {
         "code_version": code_version(),
+        "command": list(_COMMAND or sys.argv),
+        "libraries": library_versions(),
         "threads": threads(),
         "python": platform.python_version(),
         "machine": platform.machine(),
         "cpu_count": os.cpu_count(),
+        "host": platform.node(),
+        "pid": os.getpid(),
         "started": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
     }
     if scene is not None:

@@ -2,33 +2,16 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from spam.core.jsonio import plain, write_json
 from spam.core.result.provenance import provenance
 
 
 class SimulationError(RuntimeError):
     """A run stopped because its state stopped being physical (NaN, negative density, tangled element)."""
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    if isinstance(x, (np.floating, float)):
-        x = float(x)
-        return x if np.isfinite(x) else repr(x)
-    if isinstance(x, (np.integer,)):
-        return int(x)
-    if isinstance(x, (np.bool_,)):
-        return bool(x)
-    return x
 
 
 class Result:
@@ -89,7 +72,7 @@ class Result:
     # -- output -------------------------------------------------------------------------------
     def to_dict(self) -> dict:
         snaps = [{k: v for k, v in s.items() if k != "arrays"} for s in self.snapshots]
-        return _jsonable({
+        return plain({
             "solver": self.solver,
             "status": self.status,
             "provenance": self.provenance,
@@ -104,7 +87,4 @@ class Result:
     def write(self):
         if self.out_dir is None:
             return
-        self.out_dir.mkdir(parents=True, exist_ok=True)
-        tmp = self.out_dir / "result.json.tmp"
-        tmp.write_text(json.dumps(self.to_dict(), indent=1))
-        tmp.replace(self.out_dir / "result.json")
+        write_json(self.out_dir / "result.json", self.to_dict())
