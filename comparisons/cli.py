@@ -7,6 +7,10 @@ import os
 import sys
 from pathlib import Path
 
+from comparisons.figures import FIGURES
+from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads, json_file, not_applicable,
+                                 output_folder, positive_float, positive_int, threads)
+from comparisons.solvers import SOLVERS
 from comparisons.verify.flows import FLOWS, WALL_RULES
 from spam.remedies import REMEDIES, remedy_settings
 
@@ -25,8 +29,8 @@ def cmd_run(args) -> int:
     from comparisons.solvers import load_scene, solver_module
 
     scene = load_scene(args.scene, args.set or [])
+    out = output_folder(args.out or Path("runs") / Path(scene.path).stem, overwrite=True)
     _threads(args.threads)
-    out = Path(args.out or Path("runs") / Path(scene.path).stem)
     module = solver_module(scene.solver)
     result = module.run(scene, out_dir=out, progress=not args.quiet)
     rows = module.table(result) if hasattr(module, "table") else [
@@ -43,6 +47,11 @@ def cmd_scene(args) -> int:
     from comparisons.solvers import load_scene, solver_module
     from spam.core.scene import document
 
+    if args.keys and args.scene:
+        raise OptionError(f"option --keys lists the keys of solver {args.keys!r} and ignores the scene "
+                          f"{args.scene!r}: give one of them")
+    if not args.keys and not args.scene:
+        raise OptionError("needs a SCENE to validate, or --keys SOLVER to list a solver's keys")
     if args.keys:
         for line in document(solver_module(args.keys).SCHEMA):
             print(line)
@@ -57,6 +66,7 @@ def cmd_scene(args) -> int:
 def cmd_bench(args) -> int:
     from spam.core.paths import REPO
 
+    json_file(args.json)
     sys.path.insert(0, str(REPO / "benchmarks"))
     import throughput
 
@@ -71,11 +81,13 @@ def cmd_reproduce(args) -> int:
         for name, (_, doc) in sorted(FIGURES.items()):
             print(f"{name:12s} {doc}")
         return 0
-    _threads(args.threads)
     names = sorted(FIGURES) if args.figure == "all" else [args.figure]
-    for name in names:
-        out = Path(args.out or "runs") / f"reproduce-{name}" if args.figure == "all" else \
-            Path(args.out or Path("runs") / f"reproduce-{name}")
+    outs = {name: Path(args.out or "runs") / f"reproduce-{name}" if args.figure == "all" else
+            Path(args.out or Path("runs") / f"reproduce-{name}") for name in names}
+    for out in outs.values():
+        output_folder(out, overwrite=True)
+    _threads(args.threads)
+    for name, out in outs.items():
         entries = make(name, out, args.quick)
         print(f"\n{name}: {FIGURES[name][1]}")
         print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
@@ -83,49 +95,80 @@ def cmd_reproduce(args) -> int:
     return 0
 
 
+#: options of `spamcv compare` that only some problems use (the others take them as errors)
+RB, SOLIDS = ("rayleigh-benard",), ("tension", "penetration")
+COMPARE_OPTIONS = {"--N": RB, "--sweep": RB, "--walls": RB, "--remedy": RB, "--sides": RB, "--start-from": RB,
+                   "--dt": RB, "--T-floor": RB, "--grid": RB, "--json": RB, "--dx": SOLIDS, "--dt-dx": SOLIDS,
+                   "--fe-element": SOLIDS, "--spam-set": SOLIDS, "--t-load": ("tension",),
+                   "--speed": ("penetration",), "--threshold": ("penetration",)}
+
+
 def cmd_compare(args) -> int:
     from comparisons import rayleigh_benard as rb
 
-    _threads(args.threads)
-    if args.problem in ("tension", "penetration"):
-        return compare_solid(args)
+    not_applicable(args, args.problem, COMPARE_OPTIONS)
+    out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     if args.rescore:
-        rb.rescore(Path(args.out or Path("runs") / f"compare-{args.problem}"), progress=not args.quiet)
+        if not (out / "comparison.json").is_file():
+            raise OptionError(f"option --rescore: {str(out)!r} holds no comparison.json to rescore (give --out, the "
+                              f"folder of a finished comparison)")
+        _threads(args.threads)
+        if args.problem in SOLIDS:
+            from comparisons import solids
+
+            solids.rescore(out)
+        else:
+            rb.rescore(out, progress=not args.quiet)
         return 0
+    output_folder(out, overwrite=True)
+    if args.problem in SOLIDS:
+        return compare_solid(args, out)
+    json_file(args.json)
+    if args.quick and args.sweep is not None:
+        raise OptionError(f"option --sweep = {args.sweep!r} does not apply with --quick (N = 450 and 1250 at the "
+                          f"given --h-dx); give --N and --h-dx, or leave out --quick")
+    dt, walls, remedies = args.dt or 0.2, tuple(args.walls or ["dynamic"]), tuple(args.remedy or ["book"])
+    sides, start = args.sides or "rigid", args.start_from or "grid"
     if args.quick:
         runs = [(N, h) for N in (args.N or [450, 1250]) for h in (args.h_dx or [3.0])]
-        t_book, grid_nx = args.t_end or 100.0, args.grid or 100
+        t_book = args.t_end or 100.0
     else:
-        runs = rb.runs_of(args.sweep, args.N, args.h_dx)
-        t_book, grid_nx = args.t_end or (1000.0 if args.start_from == "grid" else 10000.0), args.grid or 100
-    out = Path(args.out or Path("runs") / f"compare-{args.problem}")
-    rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
-               progress=not args.quiet, T_floor=args.T_floor, remedies=tuple(args.remedy))
-    return 0
+        runs = rb.runs_of(args.sweep or "N", args.N, args.h_dx)
+        t_book = args.t_end or (1000.0 if start == "grid" else 10000.0)
+    for N, h in runs:  # every scene of the sweep validated before the grid runs
+        for w in walls:
+            for rem in remedies:
+                rb.spam_scene(N, h, w, sides, dt, t_book, T_floor=args.T_floor, remedy=rem)
+    _threads(args.threads)
+    report = rb.compare(runs, walls, sides, start, dt, t_book, args.grid or 100, out, args.json,
+                        progress=not args.quiet, T_floor=args.T_floor, remedies=remedies)
+    return 3 if any(str(r.get("status", "")).startswith("blown-up") for r in report["rows"]) else 0
 
 
 def cmd_verify(args) -> int:
     from comparisons.verify.sweep import verify
 
+    out = output_folder(args.out or Path("runs") / ("verify-quick" if args.quick else "verify"), overwrite=True)
     _threads(args.threads)
-    out = Path(args.out or Path("runs") / ("verify-quick" if args.quick else "verify"))
     verify(tuple(args.flows), tuple(args.remedy), tuple(args.paths), args.quick, args.walls, out,
            progress=not args.quiet)
     return 0
 
 
-def compare_solid(args) -> int:
+def compare_solid(args, out: Path) -> int:
     from comparisons import solids
 
-    dxs = args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5])
-    t_load = args.t_load or (500.0 if args.quick else 2000.0)
-    out = Path(args.out or Path("runs") / f"compare-{args.problem}")
-    if args.rescore:
-        solids.rescore(out)
-        return 0
-    solids.compare(args.problem, tuple(dxs), tuple(args.h_dx or [3.0]), args.dt_dx, args.fe_element, t_load, args.speed,
-                   args.t_end or None, out, progress=not args.quiet, threshold=args.threshold,
-                   spam_set=tuple(args.spam_set))
+    dxs = tuple(args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5]))
+    h_dxs, dt_dx, spam_set = tuple(args.h_dx or [3.0]), args.dt_dx or 0.1, tuple(args.spam_set or [])
+    t_load, speed = args.t_load or (500.0 if args.quick else 2000.0), args.speed or 0.5
+    t_end = args.t_end or (1.2 * t_load if args.problem == "tension" else 160.0)
+    shared = solids.shared_load(args.problem, t_load, speed, t_end)
+    for dx in dxs:  # every particle scene validated before the finite elements run
+        for h in h_dxs:
+            solids.spam_scene(args.problem, dx, h, dt_dx, shared, extra=spam_set)
+    _threads(args.threads)
+    solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, out,
+                   progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
     return 0
 
 
@@ -139,10 +182,14 @@ def remedy(name: str) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    from spam.core.result import code_version
+
+    p = Parser(
         prog="spamcv",
         description="Cross-validation of smooth-particle (SPAM) and continuum solvers on the scenes of Hoover's book.",
+        epilog="exit codes: " + "; ".join(f"{code} {meaning}" for code, meaning in EXIT_CODES.items()),
     )
+    p.add_argument("--version", action="version", version=f"spamcv {code_version()}")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("run", help="run one scene file with its solver",
@@ -152,7 +199,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, validated like the file (repeatable), e.g. --set resolution.h=2.5")
     r.add_argument("--out", metavar="DIR", help="output folder (default runs/<scene name>)")
-    r.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    r.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
 
@@ -161,16 +208,17 @@ def build_parser() -> argparse.ArgumentParser:
                                    "or with --keys SOLVER list every key that solver accepts.")
     s.add_argument("scene", nargs="?", help="scene file, or the name of one in data/scenes/, to validate")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key (repeatable)")
-    s.add_argument("--keys", metavar="SOLVER", help="list the keys of a solver: spam, md, fd, fd1d or fe")
+    s.add_argument("--keys", metavar="SOLVER", choices=list(SOLVERS),
+                   help=f"list the keys of a solver: {', '.join(SOLVERS)} (without SCENE)")
     s.set_defaults(func=cmd_scene)
 
     b = sub.add_parser("bench", help="throughput benchmarks (particle-updates/s, pairs/s, C ratio)",
                        description="Measure SPAM throughput on 2D lattices with h = 3 spacings, against a plain C "
                                    "loop compiled here with -O3, on 1 and 2 threads.")
-    b.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000],
+    b.add_argument("--sizes", type=positive_int, nargs="+", default=[10_000, 100_000, 1_000_000],
                    help="particle numbers N (default 1e4 1e5 1e6)")
-    b.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts (default 1 2)")
-    b.add_argument("--steps", type=int, default=0, help="RK4 steps per timing (default: chosen from N)")
+    b.add_argument("--threads", type=bench_threads, nargs="+", default=[1, 2], help="thread counts (default 1 2)")
+    b.add_argument("--steps", type=positive_int, default=0, help="RK4 steps per timing (default: chosen from N)")
     b.add_argument("--quick", action="store_true", help="N = 1e4 only, fewer repeats")
     b.add_argument("--only", nargs="+", choices=["spam", "fd", "fe", "solids"],
                    help="run only these suites")
@@ -188,53 +236,53 @@ def build_parser() -> argparse.ArgumentParser:
                                    "position, or the ball's residual speed, the plate deflection and perforation, "
                                    "with SPAM - FE differences, observed orders, wall time and throughput.")
     c.add_argument("problem", choices=["rayleigh-benard", "tension", "penetration"], help="the comparison to run")
-    c.add_argument("--dx", type=float, nargs="+",
+    c.add_argument("--dx", type=positive_float, nargs="+",
                    help="tension/penetration: particle spacings (default 2 1 0.5; N = body area / dx^2)")
-    c.add_argument("--h-dx", type=float, nargs="+", dest="h_dx",
+    c.add_argument("--h-dx", type=positive_float, nargs="+", dest="h_dx",
                    help="smoothing length h in particle spacings, one run per value (and N or spacing); "
                         "rayleigh-benard default: those of the sweep; tension/penetration default 3, book 9.7 and "
                         "9.13 (an h sweep: --dx 1 --h-dx 2 2.5 3 4)")
-    c.add_argument("--dt-dx", type=float, default=0.1, dest="dt_dx",
+    c.add_argument("--dt-dx", type=positive_float, dest="dt_dx",
                    help="tension/penetration: SPAM time step per unit spacing (default 0.1)")
-    c.add_argument("--fe-element", type=float, nargs="+", default=None, dest="fe_element",
+    c.add_argument("--fe-element", type=positive_float, nargs="+", dest="fe_element",
                    help="tension/penetration: FE element sizes, the finest is the reference (default: the FE "
                         "scene's, 1 and 0.5)")
-    c.add_argument("--t-load", type=float, default=0.0, dest="t_load",
+    c.add_argument("--t-load", type=positive_float, dest="t_load",
                    help="tension: time over which the window load grows to its peak (default 2000; the book's "
                         "20000 costs ten times more; --quick 500)")
-    c.add_argument("--speed", type=float, default=0.5, help="penetration: ball speed (default 0.5, book 9.10)")
-    c.add_argument("--spam-set", action="append", default=[], metavar="KEY=VALUE", dest="spam_set",
+    c.add_argument("--speed", type=positive_float, help="penetration: ball speed (default 0.5, book 9.10)")
+    c.add_argument("--spam-set", action="append", metavar="KEY=VALUE", dest="spam_set",
                    help="tension/penetration: override a key of the particle scene (repeatable), e.g. "
                         "--spam-set effects.artificial_stress.epsilon=0.1; an effect off: "
                         "effects.artificial_stress=false")
-    c.add_argument("--threshold", action="store_true",
+    c.add_argument("--threshold", action="store_const", const=True,
                    help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
-    c.add_argument("--N", type=int, nargs="+", help="particle numbers (default: those of the sweep)")
-    c.add_argument("--sweep", choices=["N", "h", "joint"], default="N",
+    c.add_argument("--N", type=positive_int, nargs="+", help="particle numbers (default: those of the sweep)")
+    c.add_argument("--sweep", choices=["N", "h", "joint"],
                    help="N: N = 1250, 5000, 20000 at h/dx = 3; h: h/dx = 2, 2.5, 3, 4 at N = 5000; joint: N as in "
                         "the N sweep with h/dx = 3 (N/5000)^(1/4), neighbours ~ N^(1/2) (default N)")
-    c.add_argument("--walls", nargs="+", choices=["dynamic", "static", "fixed"], default=["dynamic"],
+    c.add_argument("--walls", nargs="+", choices=["dynamic", "static", "fixed"],
                    help="wall treatments of book Fig. 5.11 (default dynamic)")
-    c.add_argument("--remedy", nargs="+", type=remedy, default=["book"],
+    c.add_argument("--remedy", nargs="+", type=remedy,
                    help=f"rayleigh-benard: particle schemes against particle noise, {', '.join(REMEDIES)}, or "
                         f"several joined by '+' (spam/remedies.py; default book)")
-    c.add_argument("--sides", choices=["rigid", "periodic"], default="rigid",
+    c.add_argument("--sides", choices=["rigid", "periodic"],
                    help="side boundaries, the same for SPAM and grid (default rigid: no-slip insulated)")
-    c.add_argument("--start-from", choices=["grid", "rest"], default="grid",
+    c.add_argument("--start-from", choices=["grid", "rest"],
                    help="particles start from the grid's steady state (default) or from the book's initial rolls")
-    c.add_argument("--t-end", type=float, default=0.0,
+    c.add_argument("--t-end", type=positive_float,
                    help="run length; rayleigh-benard in book time units (H = 50), default 1000 from the grid, "
                         "10000 from rest; tension default 1.2 t_load; penetration default 160")
-    c.add_argument("--dt", type=float, default=0.2, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
-    c.add_argument("--T-floor", type=float, default=None, dest="T_floor",
+    c.add_argument("--dt", type=positive_float, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
+    c.add_argument("--T-floor", type=float, dest="T_floor",
                    help="lowest image temperature at the floor and ceiling mirrors (default: none, the book's rule)")
-    c.add_argument("--grid", type=int, default=0, help="grid zones across the reference (default 100: 100 x 50)")
+    c.add_argument("--grid", type=positive_int, help="grid zones across the reference (default 100: 100 x 50)")
     c.add_argument("--quick", action="store_true",
                    help="rayleigh-benard: N = 450 and 1250 for 100 book time units; tension/penetration: dx = 2 and "
                         "1 (tension t_load 500); about a minute each")
     c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
-    c.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    c.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     c.add_argument("--rescore", action="store_true",
                    help="re-evaluate the errors of the finished runs in --out with the current code (no new runs)")
     c.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -257,18 +305,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="wall rules of the wall flows (default all: dynamic static fixed)")
     v.add_argument("--quick", action="store_true", help="coarse resolutions (n = 16, 24, 32 or 12, 18, 24), what CI runs")
     v.add_argument("--out", metavar="DIR", help="output folder (default runs/verify, runs/verify-quick)")
-    v.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    v.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     v.add_argument("--quiet", action="store_true", help="no progress bar")
     v.set_defaults(func=cmd_verify)
 
     f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
                        description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "
                                    "every quantity compared with the book as {name, book, ours, relative_difference}.")
-    f.add_argument("figure", nargs="?", help="figure name (see --list), or 'all'")
+    f.add_argument("figure", nargs="?", choices=sorted(FIGURES) + ["all"], metavar="FIGURE",
+                   help="figure name (see --list), or 'all'")
     f.add_argument("--out", metavar="DIR", help="output folder (default runs/reproduce-<figure>; with 'all', "
                                                  "the parent of one folder per figure)")
     f.add_argument("--quick", action="store_true", help="coarser, shorter runs (for a smoke test)")
-    f.add_argument("--threads", type=int, default=0, help="numba threads (default: all cores)")
+    f.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     f.add_argument("--list", action="store_true", help="list the figures")
     f.set_defaults(func=cmd_reproduce)
     return p
@@ -276,11 +325,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     from spam.core.result import SimulationError
+    from spam.core.result.provenance import record_command
     from spam.core.scene import SceneError
 
+    argv = sys.argv[1:] if argv is None else list(argv)
+    record_command(argv)
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except OptionError as exc:
+        print(f"spamcv {args.command}: {exc}", file=sys.stderr)
+        return 2
     except SceneError as exc:
         print(f"spamcv: invalid scene: {exc}", file=sys.stderr)
         return 2

@@ -19,6 +19,8 @@ def test_run_writes_result_with_provenance(tmp_path, capsys):
     assert prov["scene"]["overrides"] == ["time.t_end=0.2"]
     assert prov["scene"]["scene"]["scene"]["name"] == "book-1.9-molecular-dynamics"
     assert prov["threads"] >= 1 and prov["code_version"]
+    assert prov["command"][:2] == ["spamcv", "run"] and "time.t_end=0.2" in prov["command"]
+    assert prov["libraries"]["numpy"] == np.__version__ and prov["libraries"]["numba"]
     assert r["wall_seconds"] > 0
     assert len(r["series"]["time"]) == len(r["series"]["total_energy"]) >= 2
     vtu = sorted((out / "fields").glob("*.vtu"))

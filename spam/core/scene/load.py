@@ -131,7 +131,10 @@ def read_scene(source, overrides=()) -> Draft:
     if isinstance(source, Mapping):
         return Draft(apply_overrides(dict(source), overrides), "<dict>", "", _recorded(overrides))
     path = scene_file(source)
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"scene file {str(path)!r} is not UTF-8 text (byte {exc.start}: {exc.reason})") from None
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
