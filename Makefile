@@ -7,7 +7,7 @@ setup:
 	@bash scripts/bootstrap.sh
 
 run: setup          ## the main job: SPAM against the grid on Rayleigh-Benard (book 5.10), the quick sweep
-	$(VENV)/spamcv compare rayleigh-benard --quick --out runs/compare-rayleigh-benard-quick
+	$(VENV)/spamcv compare rayleigh-benard --quick --overwrite --out runs/compare-rayleigh-benard-quick
 
 test: setup         ## the test suite (what CI runs)
 	$(VENV)/python -m pytest -m "not slow" -q

@@ -10,6 +10,7 @@ from pathlib import Path
 from comparisons.figures import FIGURES
 from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads, json_file, not_applicable,
                                  output_folder, positive_float, positive_int, threads)
+from comparisons.outputs import Staged
 from comparisons.solvers import SOLVERS
 from comparisons.verify.flows import FLOWS, WALL_RULES
 from spam.remedies import REMEDIES, remedy_settings
@@ -29,10 +30,11 @@ def cmd_run(args) -> int:
     from comparisons.solvers import load_scene, solver_module
 
     scene = load_scene(args.scene, args.set or [])
-    out = output_folder(args.out or Path("runs") / Path(scene.path).stem, overwrite=True)
+    out = output_folder(args.out or Path("runs") / Path(scene.path).stem, args.overwrite)
     _threads(args.threads)
     module = solver_module(scene.solver)
-    result = module.run(scene, out_dir=out, progress=not args.quiet)
+    with Staged(out) as tmp:
+        result = module.run(scene, out_dir=tmp, progress=not args.quiet)
     rows = module.table(result) if hasattr(module, "table") else [
         {"quantity": k, "value": v} for k, v in result.final.items() if isinstance(v, (int, float))
     ]
@@ -85,10 +87,11 @@ def cmd_reproduce(args) -> int:
     outs = {name: Path(args.out or "runs") / f"reproduce-{name}" if args.figure == "all" else
             Path(args.out or Path("runs") / f"reproduce-{name}") for name in names}
     for out in outs.values():
-        output_folder(out, overwrite=True)
+        output_folder(out, args.overwrite)
     _threads(args.threads)
     for name, out in outs.items():
-        entries = make(name, out, args.quick)
+        with Staged(out) as tmp:
+            entries = make(name, tmp, args.quick)
         print(f"\n{name}: {FIGURES[name][1]}")
         print(markdown_table(entries, ["name", "book", "ours", "relative_difference"]))
         print(f"wrote {out / 'summary.json'}")
@@ -120,7 +123,7 @@ def cmd_compare(args) -> int:
         else:
             rb.rescore(out, progress=not args.quiet)
         return 0
-    output_folder(out, overwrite=True)
+    output_folder(out, args.overwrite)
     if args.problem in SOLIDS:
         return compare_solid(args, out)
     json_file(args.json)
@@ -140,8 +143,10 @@ def cmd_compare(args) -> int:
             for rem in remedies:
                 rb.spam_scene(N, h, w, sides, dt, t_book, T_floor=args.T_floor, remedy=rem)
     _threads(args.threads)
-    report = rb.compare(runs, walls, sides, start, dt, t_book, args.grid or 100, out, args.json,
-                        progress=not args.quiet, T_floor=args.T_floor, remedies=remedies)
+    with Staged(out, keep=("cache",)) as tmp:  # the grid reference cached by code version is reused
+        report = rb.compare(runs, walls, sides, start, dt, t_book, args.grid or 100, tmp, args.json,
+                            progress=not args.quiet, T_floor=args.T_floor, remedies=remedies)
+    print(f"moved the comparison into {out}")
     return 3 if any(str(r.get("status", "")).startswith("blown-up") for r in report["rows"]) else 0
 
 
@@ -167,8 +172,10 @@ def compare_solid(args, out: Path) -> int:
         for h in h_dxs:
             solids.spam_scene(args.problem, dx, h, dt_dx, shared, extra=spam_set)
     _threads(args.threads)
-    solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, out,
-                   progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
+    with Staged(out) as tmp:
+        solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
+                       progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
+    print(f"moved the comparison into {out}")
     return 0
 
 
@@ -179,6 +186,10 @@ def remedy(name: str) -> str:
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
     return name
+
+
+OVERWRITE = ("replace the earlier result in --out (its files are removed once the new one is complete; without "
+             "this an --out that holds files is an error)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -199,6 +210,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, validated like the file (repeatable), e.g. --set resolution.h=2.5")
     r.add_argument("--out", metavar="DIR", help="output folder (default runs/<scene name>)")
+    r.add_argument("--overwrite", action="store_true", help=OVERWRITE)
     r.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
@@ -281,6 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="rayleigh-benard: N = 450 and 1250 for 100 book time units; tension/penetration: dx = 2 and "
                         "1 (tension t_load 500); about a minute each")
     c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
+    c.add_argument("--overwrite", action="store_true", help=OVERWRITE)
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
     c.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     c.add_argument("--rescore", action="store_true",
@@ -317,6 +330,7 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--out", metavar="DIR", help="output folder (default runs/reproduce-<figure>; with 'all', "
                                                  "the parent of one folder per figure)")
     f.add_argument("--quick", action="store_true", help="coarser, shorter runs (for a smoke test)")
+    f.add_argument("--overwrite", action="store_true", help=OVERWRITE)
     f.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     f.add_argument("--list", action="store_true", help="list the figures")
     f.set_defaults(func=cmd_reproduce)

@@ -122,7 +122,7 @@ def test_compare_penetration_writes_rows_and_rejects_a_bad_particle_key(tmp_path
     rows = json.loads((out / "comparison.json").read_text())["rows"]
     assert [r["method"] for r in rows] == ["fe", "spam"] and all(r["wall_s"] > 0 for r in rows)
     assert "| spam |" in capsys.readouterr().out
-    assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out),
+    assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out), "--overwrite",
                  "--spam-set", "effects.plasticity.yield_stress=-1"]) == 2
     assert "effects.plasticity.yield_stress" in capsys.readouterr().err
 

@@ -1,0 +1,52 @@
+"""Atomic output folders: a run or a comparison writes into a temporary folder beside `--out` and the folder takes
+its place only when the work is done, so a failed run never touches an earlier result and no stale file of an
+earlier run survives beside a new one."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+from pathlib import Path
+
+
+def _holds_files(path: Path) -> bool:
+    return path.is_dir() and any(path.iterdir())
+
+
+class Staged:
+    """`with Staged(out) as tmp:` work in `tmp`, a new folder beside `out`. On success `tmp` replaces `out` (the
+    earlier files removed). On failure (an exception, Ctrl-C) the work so far goes to `out` if it held nothing, else
+    to `out.failed`, and the earlier result stays as it was. Sub-folders named in `keep` (caches that depend only on
+    the code version) are carried over from `out` into `tmp` by hard links, without touching `out`."""
+
+    def __init__(self, out, keep: tuple[str, ...] = ()):
+        self.out = Path(out)
+        self.keep = keep
+        self.tmp = self.out.with_name(f".{self.out.name}.partial-{os.getpid()}")
+
+    def __enter__(self) -> Path:
+        shutil.rmtree(self.tmp, ignore_errors=True)
+        self.tmp.mkdir(parents=True)
+        for name in self.keep:
+            if (self.out / name).is_dir():
+                shutil.copytree(self.out / name, self.tmp / name, copy_function=os.link)
+        return self.tmp
+
+    def __exit__(self, kind, exc, tb):
+        if kind is None or not _holds_files(self.out):
+            self._replace(self.out)
+        else:
+            failed = self.out.with_name(self.out.name + ".failed")
+            self._replace(failed)
+            print(f"spamcv: the earlier result in {self.out} is kept; this run's files are in {failed}",
+                  file=sys.stderr)
+        return False
+
+    def _replace(self, target: Path):
+        """Move the staged folder onto `target`, removing what was there."""
+        old = target.with_name(f".{target.name}.old-{os.getpid()}")
+        if target.exists():
+            target.rename(old)
+        self.tmp.rename(target)
+        shutil.rmtree(old, ignore_errors=True)
