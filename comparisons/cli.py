@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 from comparisons.figures import FIGURES
-from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads, json_file, not_applicable,
-                                 output_folder, positive_float, positive_int, threads)
+from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads, json_file, memory_size,
+                                 not_applicable, output_folder, positive_float, positive_int, threads)
 from comparisons.outputs import Staged
 from comparisons.solvers import SOLVERS
 from comparisons.verify.flows import FLOWS, WALL_RULES
@@ -191,6 +191,9 @@ def remedy(name: str) -> str:
 OVERWRITE = ("replace the earlier result in --out (its files are removed once the new one is complete; without "
              "this an --out that holds files is an error)")
 
+MAX_MEMORY = ("refuse scenes whose estimated state (particles, fields, neighbour table) exceeds SIZE, e.g. 4G "
+              "(default: the machine's available memory)")
+
 
 def build_parser() -> argparse.ArgumentParser:
     from spam.core.result import code_version
@@ -211,6 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scene key, validated like the file (repeatable), e.g. --set resolution.h=2.5")
     r.add_argument("--out", metavar="DIR", help="output folder (default runs/<scene name>)")
     r.add_argument("--overwrite", action="store_true", help=OVERWRITE)
+    r.add_argument("--max-memory", type=memory_size, dest="max_memory", metavar="SIZE", help=MAX_MEMORY)
     r.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
@@ -220,6 +224,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "or with --keys SOLVER list every key that solver accepts.")
     s.add_argument("scene", nargs="?", help="scene file, or the name of one in data/scenes/, to validate")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key (repeatable)")
+    s.add_argument("--max-memory", type=memory_size, dest="max_memory", metavar="SIZE", help=MAX_MEMORY)
     s.add_argument("--keys", metavar="SOLVER", choices=list(SOLVERS),
                    help=f"list the keys of a solver: {', '.join(SOLVERS)} (without SCENE)")
     s.set_defaults(func=cmd_scene)
@@ -294,6 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "1 (tension t_load 500); about a minute each")
     c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
     c.add_argument("--overwrite", action="store_true", help=OVERWRITE)
+    c.add_argument("--max-memory", type=memory_size, dest="max_memory", metavar="SIZE", help=MAX_MEMORY)
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
     c.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     c.add_argument("--rescore", action="store_true",
@@ -338,6 +344,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from spam.core.guards import set_memory_limit
     from spam.core.result import SimulationError
     from spam.core.result.provenance import record_command
     from spam.core.scene import SceneError
@@ -345,6 +352,7 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     record_command(argv)
     args = build_parser().parse_args(argv)
+    set_memory_limit(getattr(args, "max_memory", None))
     try:
         return args.func(args)
     except OptionError as exc:

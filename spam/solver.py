@@ -12,6 +12,7 @@ from spam.core.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, square, triangular
+from spam.limits import check_limits, particle_count
 from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
 from spam.projectile import SCHEMA as PROJECTILE, attach
@@ -94,6 +95,8 @@ SCHEMA = {
         "steps": Key(int, 0, "number of steps (or give t_end)", check=non_negative),
         "t_end": Key(float, 0.0, "end time (steps = round(t_end/dt))", check=non_negative),
         "integrator": Key(str, "rk4", "time integrator", choices=tuple(INTEGRATORS)),
+        "unchecked_dt": Key(bool, False, "run even when dt exceeds the acoustic, viscous or conductive stability "
+                                         "limit (spam/limits.py)"),
     },
     "output": {
         "every": Key(int, 10, "diagnostics every this many steps", check=positive),
@@ -305,11 +308,12 @@ def check(scene):
     t = scene.time
     if (t.steps > 0) == (t.t_end > 0):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
+    check_limits(scene, steps_of(scene))  # memory, time step and length, before any particle is placed
     ini = scene.initial
     if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
         raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
                          f"gas in 2 or 3 dimensions")
-    if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < len(initial_positions(scene, _random(scene)))
+    if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < particle_count(scene)
                      or ini.kick[0] != int(ini.kick[0])):
         raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "
                          f"components], the index a particle's")

@@ -69,6 +69,7 @@ kernel = "lucy"
 h = 3.0
 [time]
 dt = 2.0
+unchecked_dt = true   # past the acoustic limit on purpose
 steps = 100
 [output]
 every = 10
