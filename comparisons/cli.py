@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -353,6 +354,7 @@ def main(argv=None) -> int:
     record_command(argv)
     args = build_parser().parse_args(argv)
     set_memory_limit(getattr(args, "max_memory", None))
+    previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
         return args.func(args)
     except OptionError as exc:
@@ -365,8 +367,15 @@ def main(argv=None) -> int:
         print(f"spamcv: run stopped: {exc}", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
-        print("spamcv: interrupted; finished work was written", file=sys.stderr)
+        print("spamcv: interrupted; the state reached and the series so far were written", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _interrupt(signum, frame):
+    """SIGTERM (a scheduler's or `kill`'s stop) taken like Ctrl-C: the time loop saves what it has."""
+    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from spam.core.result import read_result
 from spam.core.result.provenance import REPO, code_version
 from comparisons.convergence import observed_order, verdict
 
@@ -311,11 +312,11 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     `status` says where and when, and its last good state is in run_dir/fields."""
     from comparisons.report import git_revision
 
-    run = json.loads((Path(run_dir) / "result.json").read_text())
+    run = read_result(run_dir)
     scale = H0 / box_height(N)
     s = run["series"]
     t_b = np.asarray(s["time"]) * scale
-    ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
+    ke = np.asarray(s["kinetic_energy"], dtype=float) / s["mass"][-1] * M0
     row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
            "solver": "spam", "remedy": remedy, "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N),
            "h_dx": h_dx,
@@ -563,7 +564,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     report["rows"] = nan_for_null(report["rows"])
     grid = grid_reference(report["grid"]["sides"], report["grid"]["nx"], cache=out / "cache", progress=progress)
     for label, folder in report["run_dirs"].items():
-        run = json.loads((out / folder / "result.json").read_text())
+        run = read_result(out / folder)
         state = np.load(out / folder / run["snapshots"][-1]["npz"])
         name = run["provenance"]["scene"]["scene"]["scene"]["name"]
         row = next(r for r in report["rows"] if r["scene"] == name)

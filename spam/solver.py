@@ -382,10 +382,10 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
     result = Result(solver_name, scene, out_dir, resolution=resolution)
     clock = {"t": 0.0, "y": y}
 
-    def advance():
-        y_new = step(rates, clock["y"], clock["t"], dt)
-        clock["t"] += dt
-        clock["y"] = rates.post_step(y_new, clock["t"])
+    def advance():  # time and state change together, so that an interrupt saves a consistent pair
+        t_new = clock["t"] + dt
+        y_new = rates.post_step(step(rates, clock["y"], clock["t"], dt), t_new)
+        clock["t"], clock["y"] = t_new, y_new
 
     def observe():
         fields = rates.evaluate(clock["y"], clock["t"], with_energies=True)

@@ -16,6 +16,7 @@ from comparisons import rayleigh_benard as rb
 from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry, write_csv
 from spam.core.jsonio import nan_for_null
+from spam.core.result import read_result
 
 MIRRORS = ("static", "dynamic")
 
@@ -79,7 +80,7 @@ def figure_5_10(out: Path, quick: bool) -> list[dict]:
     spam = _spam_rows(report)
     for ax, walls in zip(axes, MIRRORS):
         label = next(k for k in report["run_dirs"] if k.endswith(walls))
-        run = json.loads((target / report["run_dirs"][label] / "result.json").read_text())
+        run = read_result(target / report["run_dirs"][label])
         state = np.load(target / report["run_dirs"][label] / run["snapshots"][-1]["npz"])
         x, v = state["x"], state["v"]
         scale = rb.H0 / rb.box_height(x.shape[0])

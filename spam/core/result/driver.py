@@ -1,4 +1,5 @@
-"""The shared time loop: progress bar, diagnostics, snapshots, blow-up detection, Ctrl-C that keeps finished work."""
+"""The shared time loop: progress bar, diagnostics, snapshots, blow-up detection, a series flushed to disk at
+least every minute, and Ctrl-C (or SIGTERM, which the command line turns into it) that saves the state reached."""
 
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ def run_steps(
     progress: bool = True,
     label: str = "",
     stop: Callable[[], str | None] | None = None,
+    flush_seconds: float = 60.0,
 ) -> Result:
     """Advance `n_steps`, recording `observe()` every `observe_every` steps and calling
     `save(step, tag, state())` every `snapshot_every` steps (0: first and last only).
@@ -30,8 +32,10 @@ def run_steps(
     `observe()`, so it judges the state just reached); then the
     last healthy `state()` is saved with tag 'last_good', the result is written with status 'blown-up' and
     SimulationError says where and when.
-    Ctrl-C writes everything finished so far (status 'interrupted') before re-raising. `stop()`, asked after
-    every observation, may end the run early by returning its final status (for example 'steady').
+    Ctrl-C saves the state of the last finished step (tag 'interrupted') and writes everything so far (status
+    'interrupted') before re-raising. `stop()`, asked after every observation, may end the run early by returning
+    its final status (for example 'steady'). result.json (with the series) is rewritten at least every
+    `flush_seconds` of wall time.
     """
     from tqdm import tqdm
 
@@ -41,7 +45,9 @@ def run_steps(
     result.record({"step": 0, **observe()})
     good = (0, state())
     save(0, None, good[1])
-    step = 0
+    result.write()  # 'running', with this process's pid: a run killed from here on reads 'killed'
+    step = done = 0
+    flushed = start
     try:
         for step in range(1, n_steps + 1):
             try:
@@ -49,6 +55,7 @@ def run_steps(
                 problem = None
             except SimulationError as exc:  # a solver that detects trouble inside a step
                 problem = str(exc)
+            done = step
             bar.update(1)
             is_obs = step % observe_every == 0 or step == n_steps
             if is_obs or problem:
@@ -70,6 +77,9 @@ def run_steps(
                     )
                 result.record({"step": step, **row})
                 good = (step, state())
+                if _time.perf_counter() - flushed > flush_seconds:
+                    result.write()
+                    flushed = _time.perf_counter()
                 early = stop() if stop is not None else None
                 if early:
                     save(step, None, good[1])
@@ -81,7 +91,8 @@ def run_steps(
         result.status = "finished"
     except KeyboardInterrupt:
         result.status = "interrupted"
-        result.final.setdefault("interrupted_at_step", step)
+        result.final.setdefault("interrupted_at_step", done)
+        save(done, "interrupted", state())
         raise
     finally:
         bar.close()

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import os
+import platform
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +15,27 @@ from spam.core.result.provenance import provenance
 
 class SimulationError(RuntimeError):
     """A run stopped because its state stopped being physical (NaN, negative density, tangled element)."""
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+def read_result(folder) -> dict:
+    """The result.json of a run folder. A run whose file still says 'running' while its process (on this host) is
+    gone was killed without a chance to write (SIGKILL, power, out of memory): its status reads 'killed'."""
+    data = json.loads((Path(folder) / "result.json").read_text())
+    prov = data.get("provenance", {})
+    if data.get("status") == "running" and prov.get("host") == platform.node() and prov.get("pid") \
+            and not _alive(int(prov["pid"])):
+        data["status"] = "killed"
+    return data
 
 
 class Result:
