@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import signal
 import sys
@@ -30,12 +31,20 @@ def cmd_run(args) -> int:
     from comparisons.report import markdown_table
     from comparisons.solvers import load_scene, solver_module
 
-    scene = load_scene(args.scene, args.set or [])
-    out = output_folder(args.out or Path("runs") / Path(scene.path).stem, args.overwrite)
-    _threads(args.threads)
-    module = solver_module(scene.solver)
-    with Staged(out) as tmp:
-        result = module.run(scene, out_dir=tmp, progress=not args.quiet)
+    if args.resume:
+        scene, out, staged = resumed_run(args)
+        module = solver_module(scene.solver)
+        with staged as folder:
+            result = module.run(scene, out_dir=folder, progress=not args.quiet, resume=True)
+    elif not args.scene:
+        raise OptionError("needs a SCENE to run, or --resume DIR")
+    else:
+        scene = load_scene(args.scene, args.set or [])
+        out = output_folder(args.out or Path("runs") / Path(scene.path).stem, args.overwrite)
+        _threads(args.threads)
+        module = solver_module(scene.solver)
+        with Staged(out) as tmp:
+            result = module.run(scene, out_dir=tmp, progress=not args.quiet)
     rows = module.table(result) if hasattr(module, "table") else [
         {"quantity": k, "value": v} for k, v in result.final.items() if isinstance(v, (int, float))
     ]
@@ -44,6 +53,32 @@ def cmd_run(args) -> int:
     print(markdown_table(rows))
     print(f"\nwrote {out / 'result.json'}")
     return 0
+
+
+def resumed_run(args):
+    """(scene, out, Staged) of `spamcv run --resume DIR`: the scene recorded in the checkpointed run, at its thread
+    count unless --threads says otherwise (the same count continues bit for bit)."""
+    from comparisons.outputs import resumable
+    from comparisons.solvers import load_scene
+    from spam.core.result import read_result
+
+    if args.scene or args.set or args.out or args.overwrite:
+        raise OptionError(f"option --resume = {args.resume!r} continues the run recorded there: give no SCENE, "
+                          f"--set, --out or --overwrite")
+    out = Path(args.resume)
+    try:
+        folder = resumable(out)
+    except FileNotFoundError as exc:
+        raise OptionError(f"option --resume = {args.resume!r}: {exc}") from None
+    run = read_result(folder)
+    scene = load_scene(run["provenance"]["scene"]["scene"])
+    if scene.solver not in ("spam", "md"):
+        raise OptionError(f"option --resume: solver {scene.solver!r} writes no checkpoints (spam and md do)")
+    import numba
+
+    _threads(args.threads or min(run["provenance"]["threads"], numba.config.NUMBA_NUM_THREADS))
+    print(f"resuming the run in {folder} from its checkpoint")
+    return scene, out, Staged(out, tmp=folder) if folder != out else contextlib.nullcontext(out)
 
 
 def cmd_scene(args) -> int:
@@ -209,8 +244,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run one scene file with its solver",
                        description="Run SCENE.toml with the solver it names; write DIR/result.json and field files.")
-    r.add_argument("scene", help="scene file (TOML) or the name of one in data/scenes/, for example "
-                                 "book-5.9-periodic-shear-flow")
+    r.add_argument("scene", nargs="?", help="scene file (TOML) or the name of one in data/scenes/, for example "
+                                            "book-5.9-periodic-shear-flow")
+    r.add_argument("--resume", metavar="DIR",
+                   help="continue the stopped run whose --out was DIR from its last checkpoint (DIR itself after an "
+                        "interrupt, the partial folder beside it after a kill), in DIR")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene key, validated like the file (repeatable), e.g. --set resolution.h=2.5")
     r.add_argument("--out", metavar="DIR", help="output folder (default runs/<scene name>)")

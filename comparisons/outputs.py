@@ -20,12 +20,15 @@ class Staged:
     to `out.failed`, and the earlier result stays as it was. Sub-folders named in `keep` (caches that depend only on
     the code version) are carried over from `out` into `tmp` by hard links, without touching `out`."""
 
-    def __init__(self, out, keep: tuple[str, ...] = ()):
+    def __init__(self, out, keep: tuple[str, ...] = (), tmp: Path | None = None):
         self.out = Path(out)
         self.keep = keep
-        self.tmp = self.out.with_name(f".{self.out.name}.partial-{os.getpid()}")
+        self.resumed = tmp is not None  # the partial folder of a killed run, continued
+        self.tmp = Path(tmp) if self.resumed else self.out.with_name(f".{self.out.name}.partial-{os.getpid()}")
 
     def __enter__(self) -> Path:
+        if self.resumed:
+            return self.tmp
         shutil.rmtree(self.tmp, ignore_errors=True)
         self.tmp.mkdir(parents=True)
         for name in self.keep:
@@ -34,6 +37,8 @@ class Staged:
         return self.tmp
 
     def __exit__(self, kind, exc, tb):
+        if kind is not None and self.resumed:  # stopped again: the partial folder stays, to be resumed again
+            return False
         if kind is None or not _holds_files(self.out):
             self._replace(self.out)
         else:
@@ -50,3 +55,19 @@ class Staged:
             target.rename(old)
         self.tmp.rename(target)
         shutil.rmtree(old, ignore_errors=True)
+
+
+def resumable(out) -> Path:
+    """The folder a run given `--out out` can be resumed from: `out` itself when it holds a checkpoint (an
+    interrupted run moved into place), else the newest partial folder beside it whose process is gone."""
+    from spam.core.result.result import CHECKPOINT, read_result
+
+    out = Path(out)
+    candidates = [out] if (out / CHECKPOINT).is_file() else []
+    candidates += sorted(out.parent.glob(f".{out.name}.partial-*"), key=lambda p: p.stat().st_mtime, reverse=True)
+    for folder in candidates:
+        if (folder / CHECKPOINT).is_file() and (folder / "result.json").is_file() \
+                and read_result(folder)["status"] not in ("running", "finished"):
+            return folder
+    raise FileNotFoundError(f"no checkpoint of a stopped run in {str(out)!r} or beside it (a run writes one every "
+                            f"output.checkpoint_every steps or output.checkpoint_minutes)")

@@ -189,8 +189,8 @@ def initial_state(scene):
     return attach(scene, np.concatenate([x, v], axis=1), model, rates, rates.mass)
 
 
-def run(scene, out_dir=None, progress=True):
-    return spam_solver.run(scene, out_dir, progress, state_factory=initial_state, solver_name="md")
+def run(scene, out_dir=None, progress=True, resume=False):
+    return spam_solver.run(scene, out_dir, progress, state_factory=initial_state, solver_name="md", resume=resume)
 
 
 table = spam_solver.table

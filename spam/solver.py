@@ -101,6 +101,9 @@ SCHEMA = {
     "output": {
         "every": Key(int, 10, "diagnostics every this many steps", check=positive),
         "snapshots": Key(int, 0, "field snapshot every this many steps (0: first and last)", check=non_negative),
+        "checkpoint_every": Key(int, 0, "full checkpoint (checkpoint.npz, to resume from) at the first observation "
+                                        "after this many steps (0: by time only)", check=non_negative),
+        "checkpoint_minutes": Key(float, 10.0, "full checkpoint at least this often in wall time", check=positive),
     },
     "projectile": PROJECTILE,
     "effects": Table(effect_schemas(), "physical terms, one table each"),
@@ -368,9 +371,15 @@ def steps_of(scene) -> int:
     return t.steps or int(round(t.t_end / t.dt))
 
 
-def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam") -> Result:
+#: what the right-hand side carries from one step to the next besides the state y, kept in every checkpoint
+CARRIED = ("failed", "reflection_energy")
+
+
+def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam",
+        resume: bool = False) -> Result:
     """Integrate the scene; `state_factory(scene) -> (y0, model, rates)` lets molecular dynamics (and starts from
-    another solver's state) share the loop. The result carries `.state`, `.model` and `.rates` of the end."""
+    another solver's state) share the loop. `resume`: continue from the checkpoint in `out_dir`. The result
+    carries `.state`, `.model` and `.rates` of the end."""
     y, model, rates = state_factory(scene)
     dt, n_steps = scene.time.dt, steps_of(scene)
     step = INTEGRATORS[scene.time.integrator]
@@ -381,6 +390,17 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         resolution["kernel"] = scene.resolution.kernel
     result = Result(solver_name, scene, out_dir, resolution=resolution)
     clock = {"t": 0.0, "y": y}
+    first = 0
+    if resume:
+        first, saved = result.restore(out_dir)
+        clock["t"], clock["y"] = float(saved["time"]), saved["y"]
+        for name in CARRIED:
+            if name in saved:
+                setattr(rates, name, saved[name] if saved[name].ndim else float(saved[name]))
+
+    def checkpoint(n):
+        carried = {name: getattr(rates, name) for name in CARRIED if hasattr(rates, name)}
+        result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **carried})
 
     def advance():  # time and state change together, so that an interrupt saves a consistent pair
         t_new = clock["t"] + dt
@@ -413,7 +433,9 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
 
     run_steps(result, n_steps, advance, observe, lambda: health(clock["fields"]), state, save,
               observe_every=scene.output.every, snapshot_every=scene.output.snapshots,
-              clock=lambda: clock["t"], progress=progress, label=scene.name)
+              clock=lambda: clock["t"], progress=progress, label=scene.name, checkpoint=checkpoint,
+              checkpoint_every=scene.output.checkpoint_every,
+              checkpoint_seconds=60.0 * scene.output.checkpoint_minutes, first_step=first)
     result.final = {k: v[-1] for k, v in result.series.items()}
     evaluations = rates.calls["forces"]
     updates = evaluations * model.n_mobile  # the fluid's updates; fixed wall particles are overhead

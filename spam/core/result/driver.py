@@ -1,5 +1,6 @@
 """The shared time loop: progress bar, diagnostics, snapshots, blow-up detection, a series flushed to disk at
-least every minute, and Ctrl-C (or SIGTERM, which the command line turns into it) that saves the state reached."""
+least every minute, checkpoints to resume from, and Ctrl-C (or SIGTERM, which the command line turns into it)
+that saves the state reached."""
 
 from __future__ import annotations
 
@@ -24,6 +25,10 @@ def run_steps(
     label: str = "",
     stop: Callable[[], str | None] | None = None,
     flush_seconds: float = 60.0,
+    checkpoint: Callable[[int], None] | None = None,
+    checkpoint_every: int = 0,
+    checkpoint_seconds: float = 600.0,
+    first_step: int = 0,
 ) -> Result:
     """Advance `n_steps`, recording `observe()` every `observe_every` steps and calling
     `save(step, tag, state())` every `snapshot_every` steps (0: first and last only).
@@ -35,21 +40,27 @@ def run_steps(
     Ctrl-C saves the state of the last finished step (tag 'interrupted') and writes everything so far (status
     'interrupted') before re-raising. `stop()`, asked after every observation, may end the run early by returning
     its final status (for example 'steady'). result.json (with the series) is rewritten at least every
-    `flush_seconds` of wall time.
+    `flush_seconds` of wall time. `checkpoint(step)` is called at the first observation after every
+    `checkpoint_every` steps (0: never by count) or `checkpoint_seconds` of wall time, and on an interrupt.
+    `first_step` > 0 continues a run restored from a checkpoint at that step (the result already holds its series).
     """
     from tqdm import tqdm
 
     clock = clock or (lambda: float("nan"))
-    start = _time.perf_counter()
-    bar = tqdm(total=n_steps, desc=label or result.solver, disable=not progress, mininterval=1.0, leave=False)
-    result.record({"step": 0, **observe()})
-    good = (0, state())
-    save(0, None, good[1])
+    start, earlier = _time.perf_counter(), result.wall_seconds
+    bar = tqdm(total=n_steps, initial=first_step, desc=label or result.solver, disable=not progress,
+               mininterval=1.0, leave=False)
+    if not first_step:
+        result.record({"step": 0, **observe()})
+    good = (first_step, state())
+    if not first_step:
+        save(0, None, good[1])
+    result.status = "running"
     result.write()  # 'running', with this process's pid: a run killed from here on reads 'killed'
-    step = done = 0
-    flushed = start
+    step = done = checkpointed = first_step
+    flushed = checkpointed_at = start
     try:
-        for step in range(1, n_steps + 1):
+        for step in range(first_step + 1, n_steps + 1):
             try:
                 advance()
                 problem = None
@@ -69,7 +80,7 @@ def run_steps(
                 if problem:
                     result.status = "blown-up"
                     result.final = {"error": problem, "step": step, "time": clock()}
-                    result.wall_seconds = _time.perf_counter() - start
+                    result.wall_seconds = earlier + _time.perf_counter() - start
                     save(good[0], "last_good", good[1])
                     raise SimulationError(
                         f"{result.solver}: {problem} at step {step}, t = {clock():.6g}; "
@@ -77,9 +88,15 @@ def run_steps(
                     )
                 result.record({"step": step, **row})
                 good = (step, state())
-                if _time.perf_counter() - flushed > flush_seconds:
+                now = _time.perf_counter()
+                if checkpoint is not None and (checkpoint_every and step - checkpointed >= checkpoint_every
+                                               or now - checkpointed_at > checkpoint_seconds):
+                    result.wall_seconds = earlier + now - start
+                    checkpoint(step)
+                    checkpointed, checkpointed_at = step, now
+                if now - flushed > flush_seconds:
                     result.write()
-                    flushed = _time.perf_counter()
+                    flushed = now
                 early = stop() if stop is not None else None
                 if early:
                     save(step, None, good[1])
@@ -93,9 +110,12 @@ def run_steps(
         result.status = "interrupted"
         result.final.setdefault("interrupted_at_step", done)
         save(done, "interrupted", state())
+        if checkpoint is not None:
+            result.wall_seconds = earlier + _time.perf_counter() - start
+            checkpoint(done)
         raise
     finally:
         bar.close()
-        result.wall_seconds = _time.perf_counter() - start
+        result.wall_seconds = earlier + _time.perf_counter() - start
         result.write()
     return result

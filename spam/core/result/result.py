@@ -9,8 +9,12 @@ from pathlib import Path
 
 import numpy as np
 
-from spam.core.jsonio import plain, write_json
+from spam.core.jsonio import dumps, plain, write_json
 from spam.core.result.provenance import provenance
+
+
+#: the file of a run's full checkpoint, in its output folder
+CHECKPOINT = "checkpoint.npz"
 
 
 class SimulationError(RuntimeError):
@@ -92,6 +96,30 @@ class Result:
         if "arrays" in entry:
             return entry["arrays"]
         return dict(np.load(self.out_dir / entry["npz"]))
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def write_checkpoint(self, step: int, arrays: dict):
+        """checkpoint.npz: the solver's full state `arrays` at `step` with this result (series, snapshots, wall
+        time) as it stands, written atomically (a temporary file, then a rename), and result.json with it."""
+        if self.out_dir is None:
+            return
+        tmp = self.out_dir / ".checkpoint.tmp.npz"
+        np.savez(tmp, step=step, result=dumps(self.to_dict(), indent=None), **arrays)
+        tmp.replace(self.out_dir / CHECKPOINT)
+        self.write()
+
+    def restore(self, folder) -> tuple[int, dict]:
+        """Take series, snapshots, counters and wall time from the checkpoint in `folder`; returns its step and
+        the solver's arrays. The provenance says which run was resumed."""
+        with np.load(Path(folder) / CHECKPOINT, allow_pickle=False) as data:
+            saved = json.loads(str(data["result"]))
+            arrays = {k: data[k] for k in data.files if k not in ("step", "result")}
+            step = int(data["step"])
+        self.series = {k: [float("nan") if v is None else v for v in values] for k, values in saved["series"].items()}
+        self.snapshots = saved["snapshots"]
+        self.wall_seconds = saved["wall_seconds"]
+        self.provenance["resumed"] = {"step": step, "from": saved["provenance"]}
+        return step, arrays
 
     # -- output -------------------------------------------------------------------------------
     def to_dict(self) -> dict:
