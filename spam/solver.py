@@ -423,7 +423,8 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         points = np.zeros((model.n, 3))
         points[:, :D] = f["x"]
         data = {"velocity": np.pad(f["v"], ((0, 0), (0, 3 - D))), "internal_energy": f["e"]}
-        data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P")) if key in f})
+        data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P"), ("temperature", "T"))
+                     if key in f})
         if "stress" in f:  # the full stress (solids, viscous fluids) and the plastic strain [book 9.7]
             data.update({f"stress_{'xyz'[a]}{'xyz'[b]}": f["stress"][:, a, b] for a in range(D) for b in range(a, D)})
         if "plastic_strain" in f:

@@ -53,3 +53,4 @@ def test_a_killed_run_resumes_bit_for_bit(tmp_path):
     assert r_cut["series"]["total_energy"] == r_whole["series"]["total_energy"]
     assert r_cut["provenance"]["resumed"]["step"] >= 100
     assert not list(tmp_path.glob(".cut.partial-*"))  # the resumed folder took its place
+    assert not (cut / "checkpoint.npz").exists()  # and, finished, needs no checkpoint

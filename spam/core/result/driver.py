@@ -106,6 +106,7 @@ def run_steps(
                 save(step, None, state())
         save(n_steps, None, state())
         result.status = "finished"
+        result.discard_checkpoint()
     except KeyboardInterrupt:
         result.status = "interrupted"
         result.final.setdefault("interrupted_at_step", done)

@@ -1,10 +1,15 @@
-"""A solver's result: provenance, time series, snapshots (VTU through meshio plus raw npz), final diagnostics."""
+"""A solver's result: provenance, time series (in result.json and series.csv), snapshots (VTU through meshio, each
+stamped with its time and listed in fields.pvd, plus raw npz), final diagnostics."""
 
 from __future__ import annotations
 
+import csv
+import io
+import itertools
 import json
 import os
 import platform
+import re
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +24,20 @@ CHECKPOINT = "checkpoint.npz"
 
 class SimulationError(RuntimeError):
     """A run stopped because its state stopped being physical (NaN, negative density, tangled element)."""
+
+
+def _write_text(path: Path, text: str):
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def _stamp_time(path: Path, time: float):
+    """Put the snapshot's time into its VTU as the field TimeValue, which ParaView reads (meshio writes none)."""
+    text = path.read_text(encoding="utf-8")
+    stamp = (f'<FieldData>\n<DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">'
+             f"{time!r}</DataArray>\n</FieldData>\n")
+    _write_text(path, text.replace("<UnstructuredGrid>\n", "<UnstructuredGrid>\n" + stamp, 1))
 
 
 def _alive(pid: int) -> bool:
@@ -79,6 +98,7 @@ class Result:
 
                 path = self.out_dir / "fields" / f"fields_{tag}.vtu"
                 meshio.write(path, mesh)
+                _stamp_time(path, time)
                 entry["vtu"] = str(path.relative_to(self.out_dir))
             if arrays is not None:
                 path = self.out_dir / "fields" / f"state_{tag}.npz"
@@ -88,7 +108,16 @@ class Result:
             entry["arrays"] = arrays
         self.snapshots.append(entry)
         self.write()
+        if "vtu" in entry:
+            self._write_collection()
         return entry
+
+    def _write_collection(self):
+        """fields.pvd: the numbered VTU snapshots with their times, one ParaView time series per run."""
+        sets = "".join(f'  <DataSet timestep="{s["time"]!r}" part="0" file="{s["vtu"]}"/>\n' for s in self.snapshots
+                       if "vtu" in s and re.fullmatch(r"fields/fields_\d+\.vtu", s["vtu"]))
+        _write_text(self.out_dir / "fields.pvd", '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                    f"<Collection>\n{sets}</Collection>\n</VTKFile>\n")
 
     def snapshot_arrays(self, index: int = -1) -> dict:
         """The raw arrays of a snapshot, from memory or from its npz file."""
@@ -107,6 +136,11 @@ class Result:
         np.savez(tmp, step=step, result=dumps(self.to_dict(), indent=None), **arrays)
         tmp.replace(self.out_dir / CHECKPOINT)
         self.write()
+
+    def discard_checkpoint(self):
+        """A finished run needs no checkpoint."""
+        if self.out_dir is not None:
+            (self.out_dir / CHECKPOINT).unlink(missing_ok=True)
 
     def restore(self, folder) -> tuple[int, dict]:
         """Take series, snapshots, counters and wall time from the checkpoint in `folder`; returns its step and
@@ -140,3 +174,12 @@ class Result:
         if self.out_dir is None:
             return
         write_json(self.out_dir / "result.json", self.to_dict())
+        self._write_series_csv()
+
+    def _write_series_csv(self):
+        """series.csv: the time series, one column per quantity, one row per observation."""
+        out = io.StringIO()
+        writer = csv.writer(out)
+        writer.writerow(self.series)
+        writer.writerows(itertools.zip_longest(*self.series.values(), fillvalue=""))
+        _write_text(self.out_dir / "series.csv", out.getvalue())
