@@ -486,6 +486,7 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
     from comparisons.report import markdown_table, write_csv
     from spam.core.jsonio import write_json
+    from spam.core.guards import require_eta
     from spam.core.result import SimulationError, provenance
 
     out = Path(out)
@@ -501,6 +502,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
          + ", ".join(f"N = {N}, h/dx = {h:g}, {w}, {rem}: {c:.0f} s" for (N, h, w, rem), c in zip(plan, cost))
          + f"; total {sum(cost):.0f} s")
+    for (N, h, w, rem), c in zip(plan, cost):  # the measured speed refuses a sweep that would not end
+        require_eta(c * rate, f"the run at N = {N}, h/dx = {h:g}, {w}, {rem}", per_second=rate)
     rows, histories, run_dirs = [grid_row(grid)], {}, {}
     meta = {"provenance": provenance(), "grid": {"nx": grid.nx, "ny": grid.ny, "sides": sides,
             "ke_book": grid.ke_per_mass * M0, "converged": conv, "history": {

@@ -48,13 +48,14 @@ def require_memory(needed: float, what: str) -> None:
         raise SceneError(f"{what} needs about {_size(needed)}, more than {source} ({_size(limit)})")
 
 
-def require_eta(updates: float, what: str) -> None:
-    """SceneError when `updates` particle-updates take longer than ETA_LIMIT_SECONDS even at the optimistic speed."""
-    seconds = updates / OPTIMISTIC_UPDATES_PER_SECOND
+def require_eta(updates: float, what: str, per_second: float = OPTIMISTIC_UPDATES_PER_SECOND) -> None:
+    """SceneError when `updates` particle-updates take longer than ETA_LIMIT_SECONDS at `per_second` (by default
+    the optimistic speed, so that the estimate is a lower bound)."""
+    seconds = updates / per_second
     if seconds > ETA_LIMIT_SECONDS:
         raise SceneError(f"{what}: {updates:.3g} particle-updates would take at least {seconds / 86400:.3g} days "
-                         f"(at {OPTIMISTIC_UPDATES_PER_SECOND:.0e} per second), more than the "
-                         f"{ETA_LIMIT_SECONDS / 86400:g} days allowed; check time.dt, time.t_end and the particle number")
+                         f"(at {per_second:.3g} per second), more than the {ETA_LIMIT_SECONDS / 86400:g} days "
+                         f"allowed; check time.dt, time.t_end and the particle number")
 
 
 def require_stable_dt(dt: float, limits: dict[str, tuple[float, str]], unchecked: bool) -> None:

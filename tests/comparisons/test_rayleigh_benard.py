@@ -142,6 +142,21 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
     assert len(json.loads((tmp_path / "comparison.json").read_text())["rows"]) == 2
 
 
+def test_a_sweep_that_would_not_end_is_refused_before_its_runs(tmp_path, grid, monkeypatch):
+    """At the measured speed the predicted cost of each run is checked before the first one starts."""
+    from spam.core.scene import SceneError
+
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
+             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
+    monkeypatch.setattr(rb, "measure_throughput", lambda *a, **k: 1.0)  # one particle-update per second
+    monkeypatch.setattr(rb, "run_spam", lambda *a, **k: pytest.fail("a run started"))
+    with pytest.raises(SceneError, match="days"):
+        rb.compare([(450, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 1000.0, 100, tmp_path, progress=False,
+                   echo=lambda *_: None)
+
+
 def test_average_uses_the_runs_weight_function():
     """The f0 average onto the grid uses the run's own kernel and h: a value carried by one particle reaches a
     point 2.5 away at h = 3 (w > 0 inside h) and not at h = 2, and a linear field is reproduced in the interior
