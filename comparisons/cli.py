@@ -112,7 +112,7 @@ def cmd_bench(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    from comparisons.figures import FIGURES, make
+    from comparisons.figures import make
     from comparisons.report import markdown_table
 
     if args.list or not args.figure:

@@ -57,7 +57,8 @@ def threads(text: str) -> int:
     value = int(text) if re.fullmatch(r"[+-]?\d+", text.strip()) else None
     cores = _cores()
     if value is None or not 0 <= value <= cores:
-        raise argparse.ArgumentTypeError(f"{text}: expected 0 (all) or 1 to {cores}, the cores numba may use here")
+        allowed = "0 (all) or 1" + (f" to {cores}" if cores > 1 else "")
+        raise argparse.ArgumentTypeError(f"{text}: expected {allowed}, the cores numba may use here")
     return value
 
 
