@@ -183,7 +183,12 @@ def cmd_compare(args) -> int:
         report = rb.compare(runs, walls, sides, start, dt, t_book, args.grid or 100, tmp, args.json,
                             progress=not args.quiet, T_floor=args.T_floor, remedies=remedies)
     print(f"moved the comparison into {out}")
-    return 3 if any(str(r.get("status", "")).startswith("blown-up") for r in report["rows"]) else 0
+    return _exit_code(report["rows"])
+
+
+def _exit_code(rows) -> int:
+    """3 when a run of the comparison blew up (its row says where and when), else 0."""
+    return 3 if any(str(r.get("status", "")).startswith("blown") for r in rows) else 0
 
 
 def cmd_verify(args) -> int:
@@ -209,10 +214,10 @@ def compare_solid(args, out: Path) -> int:
             solids.spam_scene(args.problem, dx, h, dt_dx, shared, extra=spam_set)
     _threads(args.threads)
     with Staged(out) as tmp:
-        solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
-                       progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
+        report = solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
+                                progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
     print(f"moved the comparison into {out}")
-    return 0
+    return _exit_code(report["rows"])
 
 
 def remedy(name: str) -> str:

@@ -388,6 +388,8 @@ def plots(out: Path, problem: str, rows: list[dict], curves: dict):
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
     for tag, c in curves.items():
+        if not c:  # a run that blew up has no curve
+            continue
         if problem == "tension":
             a.plot(c["strain"], c["stress"], label=tag)
         else:

@@ -131,3 +131,12 @@ def test_compare_penetration_writes_rows_and_rejects_a_bad_particle_key(tmp_path
 def test_a_scene_by_name(capsys):
     assert main(["scene", "book-1.9-molecular-dynamics", "--set", "time.t_end=0.2"]) == 0
     assert json.loads(capsys.readouterr().out)["time"]["t_end"] == 0.2
+
+
+def test_a_comparison_with_a_blown_up_run_exits_3(tmp_path, capsys):
+    """The sweep goes on past a blown-up run, whose row says so, and the exit code says it happened."""
+    out = tmp_path / "pen"
+    assert main(["compare", "penetration", "--dx", "2", "--fe-element", "2", "--t-end", "60", "--dt-dx", "3", "--quiet", "--out", str(out),
+                 "--spam-set", "time.unchecked_dt=true"]) == 3
+    rows = json.loads((out / "comparison.json").read_text())["rows"]
+    assert rows[-1]["status"].startswith("blown up")
