@@ -10,6 +10,7 @@ import numpy as np
 
 from spam import eos
 from spam.core.guards import require_eta, require_memory, require_stable_dt
+from spam.core.scene.schema import SceneError
 
 #: bytes per particle besides its neighbour list, and per neighbour-table slot (int32 entry and the pair
 #: temporaries); together 560 bytes at the 26 neighbours of h = 3 spacings, where `spamcv bench --only spam`
@@ -30,8 +31,11 @@ def particle_count(scene) -> int:
         return int(np.prod(ini.counts, dtype=float)) if ini.counts else 0
     if ini.lattice == "random":
         return ini.N
-    with np.load(ini.file) as data:
-        return int(data["x"].shape[0])
+    try:
+        with np.load(ini.file) as data:
+            return int(data["x"].shape[0])
+    except (OSError, KeyError) as exc:
+        raise SceneError(f"key 'initial.file' = {ini.file!r}: cannot read x from it ({exc})") from None
 
 
 def number_density(scene) -> float:

@@ -72,3 +72,9 @@ def test_every_bundled_scene_steps_below_its_limits(name):
     scene = load_scene(SCENES / name)
     assert not scene.time.unchecked_dt
     assert all(scene.time.dt < limit for limit, _ in limits.dt_limits(scene).values())
+
+
+def test_a_missing_positions_file_names_the_key(capsys):
+    err = _refused(["scene", SHEAR, "--set", "initial.lattice='file'", "--set", "initial.file='/nonexistent.npz'"],
+                   capsys)
+    assert "initial.file" in err
