@@ -10,6 +10,14 @@ import sys
 from pathlib import Path
 
 
+def _link(source, target):
+    """A hard link where the file system allows one, else a copy."""
+    try:
+        os.link(source, target)
+    except OSError:
+        shutil.copy2(source, target)
+
+
 def _holds_files(path: Path) -> bool:
     return path.is_dir() and any(path.iterdir())
 
@@ -33,7 +41,7 @@ class Staged:
         self.tmp.mkdir(parents=True)
         for name in self.keep:
             if (self.out / name).is_dir():
-                shutil.copytree(self.out / name, self.tmp / name, copy_function=os.link)
+                shutil.copytree(self.out / name, self.tmp / name, copy_function=_link)
         return self.tmp
 
     def __exit__(self, kind, exc, tb):
