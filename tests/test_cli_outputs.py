@@ -63,3 +63,16 @@ def test_a_kept_cache_is_linked_not_moved(tmp_path):
     with Staged(out, keep=("cache",)) as tmp:
         (tmp / "rows.csv").write_text("new")
     assert (out / "rows.csv").read_text() == "new" and (out / "cache" / "grid.npz").read_bytes() == b"grid"
+
+
+def test_a_rejected_comparison_touches_nothing(tmp_path):
+    """`compare rayleigh-benard --quick --t-end -1 --out EXISTING` used to rewrite rows.csv before failing."""
+    out = tmp_path / "c"
+    out.mkdir()
+    (out / "rows.csv").write_text("earlier")
+    try:
+        code = main(["compare", "rayleigh-benard", "--quick", "--t-end", "-1", "--out", str(out), "--overwrite"])
+    except SystemExit as stop:
+        code = stop.code
+    assert code == 2
+    assert [p.name for p in tmp_path.iterdir()] == ["c"] and (out / "rows.csv").read_text() == "earlier"
