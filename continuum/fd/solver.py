@@ -13,6 +13,7 @@ from continuum.fd.grid import Grid
 from continuum.fd.model import BUDGET, C_P, C_V, Model
 from continuum.fd.rk4 import rk4_step
 from continuum.fd.steady import SteadyStateDetector
+from spam.core.guards import require_memory
 from spam.core.result import Result, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 
@@ -85,6 +86,10 @@ SCHEMA = {
 }
 
 
+#: memory per zone: the state, the RK4 stages, fluxes and diagnostics (a short 800 x 400 run peaks below this)
+BYTES_PER_ZONE = 600
+
+
 def check(scene) -> None:
     """Cross-key checks, before any computation."""
     d = scene.domain
@@ -98,6 +103,8 @@ def check(scene) -> None:
                          f"expected square zones (book 2.12, dx = dy); got dx = {dx:.6g}, dy = {dy:.6g}")
     if scene.resolution.nx < 3 or scene.resolution.ny < 2:
         raise SceneError(f"key 'resolution' = {scene.resolution.raw()!r}: expected nx >= 3 and ny >= 2")
+    nx, ny = scene.resolution.nx, scene.resolution.ny
+    require_memory(BYTES_PER_ZONE * nx * ny, f"the grid's {nx} x {ny} zones")
     effects = scene.effects
     for name, a, b in (("viscosity", "nu", "eta"), ("heat_conduction", "D_T", "kappa")):
         if name in effects and (effects[name][a] is None) == (effects[name][b] is None):

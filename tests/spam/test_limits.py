@@ -78,3 +78,4 @@ def test_a_missing_positions_file_names_the_key(capsys):
     err = _refused(["scene", SHEAR, "--set", "initial.lattice='file'", "--set", "initial.file='/nonexistent.npz'"],
                    capsys)
     assert "initial.file" in err
+

@@ -24,3 +24,8 @@ def test_bad_values_name_key_and_allowed(override, words):
         load_scene(SCENE, [override])
     for w in words:
         assert w in str(err.value)
+
+
+def test_a_grid_too_big_for_the_machine_is_refused():
+    with pytest.raises(SceneError, match="200000 x 100000 zones.*available memory"):
+        load_scene(SCENE, ["resolution.nx=200000", "resolution.ny=100000"])
