@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from spam.core.result import read_result
 from spam.core.result.provenance import REPO, code_version
 from comparisons.convergence import observed_order, verdict
 
@@ -312,11 +313,11 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     `status` says where and when, and its last good state is in run_dir/fields."""
     from comparisons.report import git_revision
 
-    run = json.loads((Path(run_dir) / "result.json").read_text())
+    run = read_result(run_dir)
     scale = H0 / box_height(N)
     s = run["series"]
     t_b = np.asarray(s["time"]) * scale
-    ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
+    ke = np.asarray(s["kinetic_energy"], dtype=float) / s["mass"][-1] * M0
     row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
            "solver": "spam", "remedy": remedy, "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N),
            "h_dx": h_dx,
@@ -484,7 +485,9 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
             remedies=("book",)) -> dict:
     """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
     that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
-    from comparisons.report import markdown_table, write_csv, write_json
+    from comparisons.report import markdown_table, write_csv
+    from spam.core.jsonio import write_json
+    from spam.core.guards import require_eta
     from spam.core.result import SimulationError, provenance
 
     out = Path(out)
@@ -500,6 +503,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
          + ", ".join(f"N = {N}, h/dx = {h:g}, {w}, {rem}: {c:.0f} s" for (N, h, w, rem), c in zip(plan, cost))
          + f"; total {sum(cost):.0f} s")
+    for (N, h, w, rem), c in zip(plan, cost):  # the measured speed refuses a sweep that would not end
+        require_eta(c * rate, f"the run at N = {N}, h/dx = {h:g}, {w}, {rem}", per_second=rate)
     rows, histories, run_dirs = [grid_row(grid)], {}, {}
     meta = {"provenance": provenance(), "grid": {"nx": grid.nx, "ny": grid.ny, "sides": sides,
             "ke_book": grid.ke_per_mass * M0, "converged": conv, "history": {
@@ -555,15 +560,17 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
 def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     """Re-evaluate the field measures (L2 errors, smoothed-field KE) of the finished runs in `out` with the current
     code, from each run's final snapshot, and rewrite the rows; the runs themselves are not repeated."""
-    from comparisons.report import write_csv, write_json
+    from comparisons.report import write_csv
+    from spam.core.jsonio import nan_for_null, write_json
     from spam.diagnostics import moment_errors
     from spam.solver import initial_state
 
     out = Path(out)
     report = json.loads((out / "comparison.json").read_text())
+    report["rows"] = nan_for_null(report["rows"])
     grid = grid_reference(report["grid"]["sides"], report["grid"]["nx"], cache=out / "cache", progress=progress)
     for label, folder in report["run_dirs"].items():
-        run = json.loads((out / folder / "result.json").read_text())
+        run = read_result(out / folder)
         state = np.load(out / folder / run["snapshots"][-1]["npz"])
         name = run["provenance"]["scene"]["scene"]["scene"]["name"]
         row = next(r for r in report["rows"] if r["scene"] == name)

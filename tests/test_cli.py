@@ -19,6 +19,8 @@ def test_run_writes_result_with_provenance(tmp_path, capsys):
     assert prov["scene"]["overrides"] == ["time.t_end=0.2"]
     assert prov["scene"]["scene"]["scene"]["name"] == "book-1.9-molecular-dynamics"
     assert prov["threads"] >= 1 and prov["code_version"]
+    assert prov["command"][:2] == ["spamcv", "run"] and "time.t_end=0.2" in prov["command"]
+    assert prov["libraries"]["numpy"] == np.__version__ and prov["libraries"]["numba"]
     assert r["wall_seconds"] > 0
     assert len(r["series"]["time"]) == len(r["series"]["total_energy"]) >= 2
     vtu = sorted((out / "fields").glob("*.vtu"))
@@ -67,6 +69,7 @@ kernel = "lucy"
 h = 3.0
 [time]
 dt = 2.0
+unchecked_dt = true   # past the acoustic limit on purpose
 steps = 100
 [output]
 every = 10
@@ -121,7 +124,7 @@ def test_compare_penetration_writes_rows_and_rejects_a_bad_particle_key(tmp_path
     rows = json.loads((out / "comparison.json").read_text())["rows"]
     assert [r["method"] for r in rows] == ["fe", "spam"] and all(r["wall_s"] > 0 for r in rows)
     assert "| spam |" in capsys.readouterr().out
-    assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out),
+    assert main(["compare", "penetration", "--dx", "2", "--t-end", "10", "--quiet", "--out", str(out), "--overwrite",
                  "--spam-set", "effects.plasticity.yield_stress=-1"]) == 2
     assert "effects.plasticity.yield_stress" in capsys.readouterr().err
 
@@ -129,3 +132,12 @@ def test_compare_penetration_writes_rows_and_rejects_a_bad_particle_key(tmp_path
 def test_a_scene_by_name(capsys):
     assert main(["scene", "book-1.9-molecular-dynamics", "--set", "time.t_end=0.2"]) == 0
     assert json.loads(capsys.readouterr().out)["time"]["t_end"] == 0.2
+
+
+def test_a_comparison_with_a_blown_up_run_exits_3(tmp_path, capsys):
+    """The sweep goes on past a blown-up run, whose row says so, and the exit code says it happened."""
+    out = tmp_path / "pen"
+    assert main(["compare", "penetration", "--dx", "2", "--fe-element", "2", "--t-end", "60", "--dt-dx", "3", "--quiet", "--out", str(out),
+                 "--spam-set", "time.unchecked_dt=true"]) == 3
+    rows = json.loads((out / "comparison.json").read_text())["rows"]
+    assert rows[-1]["status"].startswith("blown up")
