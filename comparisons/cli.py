@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from comparisons.verify.flows import FLOWS, WALL_RULES
+from spam.integrators import INTEGRATORS
 from spam.remedies import REMEDIES, remedy_settings
 
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkOSOpenGLRenderWindow")
@@ -100,7 +101,8 @@ def cmd_compare(args) -> int:
         t_book, grid_nx = args.t_end or (1000.0 if args.start_from == "grid" else 10000.0), args.grid or 100
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     rb.compare(runs, tuple(args.walls), args.sides, args.start_from, args.dt, t_book, grid_nx, out, args.json,
-               progress=not args.quiet, T_floor=args.T_floor, remedies=tuple(args.remedy))
+               progress=not args.quiet, T_floor=args.T_floor, remedies=tuple(args.remedy),
+               integrators=tuple(args.integrator))
     return 0
 
 
@@ -226,6 +228,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run length; rayleigh-benard in book time units (H = 50), default 1000 from the grid, "
                         "10000 from rest; tension default 1.2 t_load; penetration default 160")
     c.add_argument("--dt", type=float, default=0.2, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
+    c.add_argument("--integrator", nargs="+", choices=list(INTEGRATORS), default=["rk4"],
+                   help="rayleigh-benard: SPAM time integrators, a row each (default rk4)")
     c.add_argument("--T-floor", type=float, default=None, dest="T_floor",
                    help="lowest image temperature at the floor and ceiling mirrors (default: none, the book's rule)")
     c.add_argument("--grid", type=int, default=0, help="grid zones across the reference (default 100: 100 x 50)")

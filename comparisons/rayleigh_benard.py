@@ -34,7 +34,7 @@ M0 = 5000.0  # its mass (unit density)
 SWEEPS = {"N": dict(N=(1250, 5000, 20000), h=(3.0,)), "h": dict(N=(5000,), h=(2.0, 2.5, 3.0, 4.0)),
           "joint": dict(N=(1250, 5000, 20000), h=None)}
 JOINT_H = 3.0  # h/dx at N = 5000 on the joint path; h/dx grows like N^(1/4), neighbours like N^(1/2)
-COLUMNS = ("scene", "solver", "remedy", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
+COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
            "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
            "ke_history_difference", "velocity_l2", "temperature_l2", "nusselt_bottom", "nusselt_top",
            "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
@@ -49,10 +49,11 @@ def box_height(N: int) -> int:
 
 
 def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid", dt: float = 0.2,
-               t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None, remedy: str = "book"):
+               t_book: float = 1000.0, every_book: float = 1.0, T_floor: float | None = None, remedy: str = "book",
+               integrator: str = "rk4"):
     """The book 5.10 scene scaled to N particles (book scaling, see the module docstring); `T_floor` bounds the
     image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images);
-    `remedy` names the particle scheme (spam/remedies.py)."""
+    `remedy` names the particle scheme (spam/remedies.py), `integrator` the time.integrator."""
     from comparisons.solvers import load_scene
     from spam.remedies import remedy_overrides
 
@@ -67,7 +68,7 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
     g = base.effects.gravity.g[1] / s
     overrides = [f"domain.upper=[{2.0 * n}, {float(n)}]", f"initial.counts=[{2 * n}, {n}]", f"resolution.h={h_dx}",
                  f"effects.viscosity.nu={nu}", f"effects.heat_conduction.D_T={D}", f"effects.gravity.g=[0.0, {g}]",
-                 f"time.dt={dt}", f"time.t_end={t_book * s}", f"output.every={max(1, int(round(every_book * s / dt)))}",
+                 f"time.dt={dt}", f"time.integrator={integrator}", f"time.t_end={t_book * s}", f"output.every={max(1, int(round(every_book * s / dt)))}",
                  "output.snapshots=0", f"scene.name=rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}-{remedy}"]
     overrides += remedy_overrides(remedy, base.effects.keys())
     if sides == "periodic":
@@ -254,13 +255,13 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
 
 
 def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="grid", dt=0.2, t_book=1000.0,
-             out_dir=None, progress=True, T_floor=None, remedy="book") -> dict:
+             out_dir=None, progress=True, T_floor=None, remedy="book", integrator="rk4") -> dict:
     """One SPAM run against the grid: the row of the comparison table, plus its KE history (book units)."""
     from comparisons.report import git_revision
     from spam import solver
     from spam.diagnostics import energy_budget
 
-    scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book, T_floor=T_floor, remedy=remedy)
+    scene = spam_scene(N, h_dx, walls, grid.sides, dt, t_book, T_floor=T_floor, remedy=remedy, integrator=integrator)
     factory = from_grid(grid) if start == "grid" else solver.initial_state
     result = solver.run(scene, out_dir=out_dir, progress=progress, state_factory=factory)
     H = scene.domain.upper[1] - scene.domain.lower[1]
@@ -281,7 +282,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     walls_heat = 2.0 * scene.effects.heat_conduction.D_T * grid.final.get("delta_T", 1.0)
     converged = grid.converged.get("kinetic_energy", {}).get("extrapolated", float("nan"))
     row = {
-        "scene": scene.name, "solver": "spam", "remedy": remedy, "walls": walls, "sides": grid.sides, "start": start,
+        "scene": scene.name, "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls, "sides": grid.sides, "start": start,
         "N": result.model.n_mobile, "h_dx": h_dx, "neighbours": float(np.mean(s["neighbours"])),
         "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": dt,
         # against the grid's KE at the same time (its steady value once it is steady, or when started from it)
@@ -306,7 +307,7 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
 
 
 def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference, start: str, dt: float,
-             message: str, remedy: str = "book") -> dict:
+             message: str, remedy: str = "book", integrator: str = "rk4") -> dict:
     """The row (and KE history to the failure) of a run that stopped on a numerical blow-up: its measures are NaN,
     `status` says where and when, and its last good state is in run_dir/fields."""
     from comparisons.report import git_revision
@@ -317,7 +318,7 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     t_b = np.asarray(s["time"]) * scale
     ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
     row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
-           "solver": "spam", "remedy": remedy, "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N),
+           "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N),
            "h_dx": h_dx,
            "dt": dt, "t_book": float(t_b[-1]), "ke_book": float(ke[-1]), "wall_seconds": run["wall_seconds"],
            "status": f"blown-up: {message}", "git": git_revision()}
@@ -361,21 +362,23 @@ def runs_of(sweep: str, Ns=None, hs=None) -> list[tuple[int, float]]:
     return [(N, h) for N in Ns for h in (hs or plan["h"])]
 
 
-def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float) -> list[float]:
-    """Cost of each run: N particles x steps (proportional to H = sqrt(N/2)) x 4 RK4 evaluations / throughput,
-    times the neighbour count relative to h/dx = 3 (each pair pass costs in proportion to it)."""
+def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float, integrator: str = "rk4") -> list[float]:
+    """Cost of each run: N particles x steps (proportional to H = sqrt(N/2)) x the integrator's evaluations per
+    step / throughput, times the neighbour count relative to h/dx = 3 (each pair pass costs in proportion to it)."""
+    from spam.integrators import EVALUATIONS
+
     out = []
     for N, h in runs:
         n = box_height(N)
         steps = t_book * n / H0 / dt
-        out.append(2 * n * n * steps * 4 / updates_per_second * (h / 3.0) ** 2)
+        out.append(2 * n * n * steps * EVALUATIONS[integrator] / updates_per_second * (h / 3.0) ** 2)
     return out
 
 
 def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
     """Particle-updates per second (one update = one right-hand-side evaluation of one particle) of full RK4 steps
     of the Rayleigh-Benard scene at N, compiled code, with the time loop's per-step work, for at least a second."""
-    from spam.integrators import INTEGRATORS
+    from spam.integrators import EVALUATIONS, INTEGRATORS
     from spam.solver import initial_state
 
     y, model, rates = initial_state(spam_scene(N, 3.0, walls, sides))
@@ -385,13 +388,14 @@ def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
     while time.perf_counter() - start < 1.0 or steps < 3:
         y = rates.post_step(rk4(rates, y, 0.0, dt), dt)
         steps += 1
-    return 4 * model.n_mobile * steps / (time.perf_counter() - start)
+    return EVALUATIONS["rk4"] * model.n_mobile * steps / (time.perf_counter() - start)
 
 
 def work_precision(rows: list[dict], grid: GridReference) -> list[dict]:
     """Error against wall time for every SPAM row and every grid level of the convergence study, error being the
     KE's distance from the grid's Richardson limit, cheapest first."""
-    table = [{"solver": r["solver"], "run": f"N = {r['N']}, h/dx = {r['h_dx']:g}, {r['walls']}, from {r['start']}",
+    table = [{"solver": r["solver"], "run": f"N = {r['N']}, h/dx = {r['h_dx']:g}, {r['walls']}, from {r['start']}, "
+                                             f"{r.get('integrator', 'rk4')}, dt = {r['dt']:g}",
               "wall_seconds": r["wall_seconds"], "ke_error": abs(r["ke_error_converged"]),
               "velocity_l2": r["velocity_l2"]} for r in rows if r["solver"] == "spam"]
     levels = grid.converged.get("levels", [])
@@ -480,9 +484,9 @@ def plots(out: Path, histories: dict, grid: GridReference, rows: list[dict], wp:
 
 def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_book=1000.0, grid_nx=100,
             out=Path("runs/compare-rayleigh-benard"), json_path=None, progress=True, echo=print, T_floor=None,
-            remedies=("book",)) -> dict:
-    """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls); rows written after every run so
-    that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
+            remedies=("book",), integrators=("rk4",)) -> dict:
+    """Grid reference, predicted cost, then one SPAM run per (N, h/dx, walls, remedy, integrator); rows written
+    after every run so that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision}."""
     from comparisons.report import markdown_table, write_csv, write_json
     from spam.core.result import SimulationError, provenance
 
@@ -494,10 +498,10 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
          f"(Richardson limit {conv.get('extrapolated', float('nan')):.4f}, so the grid's own KE error is "
          f"{grid.ke_per_mass * M0 / conv.get('extrapolated', float('nan')) - 1.0:+.2%}), {grid.wall_seconds:.1f} s")
     rate = measure_throughput(walls[0], sides, dt=dt)
-    plan = [(N, h, w, rem) for N, h in runs for w in walls for rem in remedies]
-    cost = predicted_seconds([(N, h) for N, h, _, _ in plan], t_book, dt, rate)
+    plan = [(N, h, w, rem, i) for N, h in runs for w in walls for rem in remedies for i in integrators]
+    cost = [predicted_seconds([(N, h)], t_book, dt, rate, i)[0] for N, h, _, _, i in plan]
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
-         + ", ".join(f"N = {N}, h/dx = {h:g}, {w}, {rem}: {c:.0f} s" for (N, h, w, rem), c in zip(plan, cost))
+         + ", ".join(f"N = {N}, h/dx = {h:g}, {w}, {rem}, {i}: {c:.0f} s" for (N, h, w, rem, i), c in zip(plan, cost))
          + f"; total {sum(cost):.0f} s")
     rows, histories, run_dirs = [grid_row(grid)], {}, {}
     meta = {"provenance": provenance(), "grid": {"nx": grid.nx, "ny": grid.ny, "sides": sides,
@@ -523,23 +527,23 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
             plots(out, histories, grid, rows, report["work_precision"])
 
     try:
-        for (N, h, w, rem), predicted in zip(plan, cost):
-            name = f"N{N}-h{h:g}-{w}" + ("" if rem == "book" else f"-{rem}")
+        for (N, h, w, rem, i), predicted in zip(plan, cost):
+            name = f"N{N}-h{h:g}-{w}" + ("" if rem == "book" else f"-{rem}") + ("" if i == "rk4" else f"-{i}")
             try:
                 r = run_spam(N, h, grid, w, start, dt, t_book, out_dir=out / name, progress=progress,
-                             T_floor=T_floor, remedy=rem)
+                             T_floor=T_floor, remedy=rem, integrator=i)
             except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
-                echo(f"N = {N}, h/dx = {h:g}, {w}, {rem}: {exc}")
-                r = blown_up(out / name, N, h, w, grid, start, dt, str(exc), rem)
+                echo(f"N = {N}, h/dx = {h:g}, {w}, {rem}, {i}: {exc}")
+                r = blown_up(out / name, N, h, w, grid, start, dt, str(exc), rem, i)
             r["row"]["predicted_seconds"] = predicted
             rows.append(r["row"])
-            label = f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}, {rem}"
+            label = f"SPAM N = {r['row']['N']}, h/dx = {h:g}, {w}, {rem}" + ("" if i == "rk4" else f", {i}")
             histories[label] = (r["t_book"], r["ke_book"])
             run_dirs[label] = name
             write()
     finally:
         write()
-        shown = ("solver", "remedy", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
+        shown = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
                  "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2", "temperature_l2",
                  "nusselt_bottom", "nusselt_top", "budget_residual", "wall_seconds", "particle_updates_per_second")
         echo("\n" + markdown_table(rows, list(shown)))
@@ -567,7 +571,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         if str(row.get("status", "")).startswith("blown-up"):
             continue
         scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
-                           T_floor=report.get("T_floor"))
+                           T_floor=report.get("T_floor"), integrator=row.get("integrator", "rk4"))
         _, _, rates = initial_state(scene)
         H = scene.domain.upper[1] - scene.domain.lower[1]
         row.update(compare_fields(spam_on_grid(rates, state["y"], float(state["time"]), grid, H0 / H), grid))
