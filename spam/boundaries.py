@@ -313,6 +313,12 @@ class Ghosts:
             if not ok:
                 raise RuntimeError("more mirror images than 4 N: a wall lies inside the particle cloud")
         self.count = self.twin.size
+        self.reflected = self.sign < 0.0
+        self.doubled = np.zeros_like(gx)  # 2 x the position of the wall each image was reflected in, per axis
+        mid = 0.5 * (self.b.lower + self.b.upper)
+        for w, position in zip(self.b.walls, self.positions):
+            beyond = self.reflected[:, w.axis] & ((gx[:, w.axis] < mid[w.axis]) == (position < mid[w.axis]))
+            self.doubled[beyond, w.axis] = 2.0 * position
         self.is_mirror = np.full(self.count, not self.b.sheared)
         self.T_floor = None
         if self.floored:
@@ -322,6 +328,11 @@ class Ghosts:
                 beyond = gx[:, w.axis] < w.position if w.position < mid[w.axis] else gx[:, w.axis] > w.position
                 self.T_floor[beyond] = np.maximum(self.T_floor[beyond], w.T_floor)
         return gx
+
+    def move(self, x: np.ndarray) -> np.ndarray:
+        """Positions of the current mirror images for new real positions x (the same arithmetic as `build`)."""
+        xt = x[self.twin]
+        return np.where(self.reflected, self.doubled - xt, xt)
 
     def bounce(self, x: np.ndarray, v: np.ndarray):
         """Put particles that crossed a mirror back inside (in place)."""

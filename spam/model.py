@@ -58,6 +58,7 @@ class Model:
     pressure_difference: bool = False  # the difference form of the pressure force (spam/pair_forms.py)
     hydrostatic_images: bool = False  # mirror images carry the twin's pressure continued hydrostatically
     viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pair_forms.py)
+    skin: float = 0.0  # Verlet skin of the neighbour table, in smoothing lengths (spam/verlet.py)
     conduction_pair: bool = False  # heat conduction as the direct pair difference
     shifting: object = None  # spam.shifting.Shifting: the transport velocity against particle noise
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
@@ -138,7 +139,7 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
         ("grad_v", "grad_T", "temperature") if mat.eos == "ideal_gas" else ("grad_v",)
     pair_forms = tuple(name for name in ("viscosity", "heat_conduction") if name in eff and eff[name].form == "pair")
     m = Model(
-        dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
+        dim=dim, kernel=KERNELS[res.kernel], h=res.h, skin=res.skin, norm=normalisation(KERNELS[res.kernel], dim, res.h),
         mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
         boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
         needs=frozenset(needed_fields(listed, av.form if av else None,

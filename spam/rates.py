@@ -24,6 +24,7 @@ from spam.neighbours import CellList, wrap
 from spam.core.solids.stress import deviator_rate, yield_and_fail
 from spam.pair_forms import pair_forms
 from spam.threads import threads_for
+from spam.verlet import Skin, compact
 
 EMPTY1 = np.zeros(0)
 EMPTY2 = np.zeros((0, 0))
@@ -53,9 +54,15 @@ class Rates:
         self.length = np.where(self.periodic, b.length, 1.0)
         fixed = np.array([k == "fixed" for k in b.kinds])
         reach = np.where(fixed, FIXED_LAYER_REACH * model.h, 0.0)  # room for the fixed wall particles
-        self.cells = CellList(D, model.h, b.lower - reach, b.upper + reach, self.periodic)
+        # the Verlet skin (spam/verlet.py): none in a sheared box, whose images slide; within half a periodic box
+        half_box = np.where(self.periodic, 0.5 * b.length, np.inf).min()
+        skin = 0.0 if b.sheared else max(0.0, min(model.skin * model.h, half_box - model.h))
+        self.skin = Skin(skin, self.periodic, self.length)
+        self.cells = CellList(D, model.h + skin, b.lower - reach, b.upper + reach, self.periodic)
         self.walled = any(k in ("mirror", "fixed") for k in b.kinds) and not b.sheared
-        self.ghosts = Ghosts(b, model.h) if b.has_ghosts else None
+        self.ghosts = Ghosts(b, model.h + skin) if b.has_ghosts else None
+        self._twin_built = None  # the images' numbering at the last build of the table
+        self.within = (np.zeros((0, 0), dtype=np.int32), np.zeros(0, dtype=np.int32))  # its pairs within h
         self.shear_rate = b.shear_rate if b.sheared else 0.0
         self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
         self.y_centre = 0.5 * (b.lower[1] + b.upper[1]) if b.sheared else 0.0
@@ -141,15 +148,28 @@ class Rates:
         m, D, N = self.m, self.D, y.shape[0]
         x = self.positions(y, t)
         v = np.ascontiguousarray(y[:, D:2 * D])
+        # a build of the images elsewhere (comparisons sample fields through them) renumbers them: rebuild too
+        rebuild = self.skin.stale(x) or (self.ghosts is not None and self.ghosts.count and
+                                         self.ghosts.twin is not self._twin_built)
         if self.ghosts is not None:
-            gx = self.ghosts.build(x, t)
+            gx = self.ghosts.build(x, t) if rebuild else self.ghosts.move(x)
             X = np.concatenate([x, gx])
             ghost_mirror = self.ghosts.is_mirror
         else:
             X = np.ascontiguousarray(x)
             ghost_mirror = np.zeros(0, dtype=np.bool_)
-        nb, count = self.cells.build(X, N)
-        self.calls["neighbours"] += 1
+        if rebuild:
+            nb, count = self.cells.build(X, N)
+            self.skin.built(x)
+            self._twin_built = self.ghosts.twin if self.ghosts is not None else None
+            self.calls["neighbours"] += 1
+        else:
+            nb, count = self.cells.neighbours, self.cells.count
+        if self.skin.skin > 0.0:  # the pairs within h
+            if self.within[0].shape != nb.shape:
+                self.within = (np.empty_like(nb), np.empty_like(count))
+            compact(X, nb, count, m.h, self.periodic, self.length, *self.within)
+            nb, count = self.within
         mass = self._extend("scalar", m.mass)
         geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
         # the wall each boundary point stands for, for the walls' energy budget [book 5.10]
