@@ -9,7 +9,10 @@ Definitions printed with the table:
 * pair interactions/s = neighbour-table entries processed per pair pass (sum of the counts, each ordered pair i, j
   once per pass) x pair passes per right-hand side (2: density, forces; 3 with conduction: + gradients) / second;
   the neighbour build is part of the timed right-hand side but not counted as a pass;
-* C ratio = C time / our time per right-hand side on the same thread count (1 = as fast as C);
+* C ratio = C time / our time per right-hand side on the same thread count (1 = as fast as C); tuned C ratio the
+  same against the tuned cell walk (benchmarks/c/spam_cellwalk.c: no neighbour table, precomputed periodic shifts,
+  cell-ordered copies), whose own row counts the same pairs;
+* "skin 0" rebuilds the neighbour table at every evaluation; the other spam rows use the scene's default skin;
 * parallel efficiency = t(1 thread) / (2 t(2 threads));
 * memory = (peak resident set during one RK4 step - resident set before the state existed) / N, in a fresh process;
 * compile time = first call minus later calls, in a fresh process with an empty numba cache (cold) and again with
@@ -174,8 +177,10 @@ def _threads(wanted) -> list[int]:
 
 
 C_LABEL = "C reference (same passes)"
+WALK_LABEL = "C tuned cell walk"
 #: pair passes per right-hand side: density and forces, plus the gradient pass with conduction
-PAIR_PASSES = {"spam pressure": 2, "spam pressure + heat conduction": 3, C_LABEL: 2}
+PAIR_PASSES = {"spam pressure": 2, "spam pressure, skin 0": 2, "spam pressure + heat conduction": 3, C_LABEL: 2,
+               WALK_LABEL: 2}
 
 
 def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[dict]:
@@ -188,21 +193,26 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
 
     y, model, rates = initial_state(scene(n_side))
     _, _, rates_hc = initial_state(scene(n_side, conduction=True))  # the same lattice: the same state y
+    _, _, rates_0 = initial_state(scene(n_side).replace({"resolution.skin": 0.0}))
     n = len(y)
-    c_ref = spam_pairs.load(n, model.boundaries.lower, model.boundaries.length, model.h, model.norm)
+    box = (model.boundaries.lower, model.boundaries.length, model.h, model.norm)
+    c_ref, walk = spam_pairs.load(n, *box), spam_pairs.load_cellwalk(n, *box)
     x, dy = rates.positions(y, 0.0), np.empty_like(y)
 
     def ours(r):
         return {"rhs": lambda: r(y, 0.0), "build": lambda: r.cells.build(r.positions(y, 0.0), n),
                 "rk4_step": lambda: r.post_step(rk4(r, y, 0.0, DT), DT)}
 
-    cases = {"spam pressure": ours(rates), "spam pressure + heat conduction": ours(rates_hc),
-             C_LABEL: {"rhs": lambda: c_ref.rhs(y, model.mass, dy), "build": lambda: c_ref.neighbours(x)}}
+    cases = {"spam pressure": ours(rates), "spam pressure, skin 0": ours(rates_0),
+             "spam pressure + heat conduction": ours(rates_hc),
+             C_LABEL: {"rhs": lambda: c_ref.rhs(y, model.mass, dy), "build": lambda: c_ref.neighbours(x)},
+             WALK_LABEL: {"rhs": lambda: walk.rhs(y, model.mass, dy)}}
     best = {}
     for repeat in range(repeats + 1):  # repeat 0 warms up: compile or cache load, neighbour table sizes
         for t in threads:
             numba.set_num_threads(t)
             c_ref.set_threads(t)
+            walk.set_threads(t)
             for label, timed in cases.items():
                 for quantity, fn in timed.items():
                     calls = steps if quantity == "rk4_step" else 1
@@ -213,16 +223,17 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
                     if repeat:
                         key = (label, t, quantity)
                         best[key] = min(best.get(key, float("inf")), seconds)
-    neighbours = float(rates.cells.count.mean())
+    neighbours = float(rates.evaluate(y, 0.0)["count"].mean())  # within h (the table also lists the skin's)
     rows = []
     for label, timed in cases.items():
         for t in threads:
             rhs = best[(label, t, "rhs")]
             row = {"benchmark": label, "N": n, "threads": t, "neighbours": round(neighbours, 2),
-                   "rhs_ms": rhs * 1e3, "build_ms": best[(label, t, "build")] * 1e3,
+                   "rhs_ms": rhs * 1e3, "build_ms": best[(label, t, "build")] * 1e3 if "build" in timed else "",
                    "rk4_step_ms": best[(label, t, "rk4_step")] * 1e3 if "rk4_step" in timed else "",
                    "particle_updates_per_s": n / rhs, "pair_interactions_per_s": n * neighbours * PAIR_PASSES[label] / rhs,
-                   "C_ratio": best[(C_LABEL, t, "rhs")] / rhs if label != C_LABEL else ""}
+                   "C_ratio": best[(C_LABEL, t, "rhs")] / rhs if label != C_LABEL else "",
+                   "tuned_C_ratio": best[(WALK_LABEL, t, "rhs")] / rhs if label != WALK_LABEL else ""}
             if t == 2 and 1 in threads:
                 row["parallel_efficiency"] = best[(label, 1, "rhs")] / (2.0 * rhs)
             rows.append(row)

@@ -1,8 +1,9 @@
-"""Build and call the plain-C reference passes (spam_pairs.c) through ctypes.
+"""Build and call the C yardsticks through ctypes: the transliteration of our passes (spam_pairs.c) and the tuned
+cell walk (spam_cellwalk.c).
 
-`load()` compiles spam_pairs.c with `cc -O3 -march=native -fopenmp` into benchmarks/build/ (git-ignored) the first
-time, keyed by a hash of source and flags, and returns a `CReference`; it raises `CompilerMissing` when no C
-compiler is on PATH.
+`load()` and `load_cellwalk()` compile their source with `cc -O3 -march=native -fopenmp` into benchmarks/build/
+(git-ignored) the first time, keyed by a hash of source and flags, and return a `CReference` or a `CellWalk`; they
+raise `CompilerMissing` when no C compiler is on PATH.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 SOURCE = Path(__file__).resolve().with_name("spam_pairs.c")
+WALK_SOURCE = Path(__file__).resolve().with_name("spam_cellwalk.c")
 BUILD = Path(__file__).resolve().parents[1] / "build"
 FLAGS = ("-O3", "-march=native", "-fopenmp", "-shared", "-fPIC", "-std=c99")
 
@@ -33,17 +35,17 @@ def compiler() -> str:
     raise CompilerMissing("no C compiler found (tried $CC, cc, gcc, clang)")
 
 
-def build() -> Path:
-    """Path of the compiled library, compiling it if source or flags changed."""
+def build(source: Path = SOURCE) -> Path:
+    """Path of the compiled library of `source`, compiling it if source or flags changed."""
     cc = compiler()
-    key = hashlib.sha256(SOURCE.read_bytes() + " ".join((cc,) + FLAGS).encode()).hexdigest()[:16]
-    lib = BUILD / f"spam_pairs-{key}.so"
+    key = hashlib.sha256(source.read_bytes() + " ".join((cc,) + FLAGS).encode()).hexdigest()[:16]
+    lib = BUILD / f"{source.stem}-{key}.so"
     if lib.exists():
         return lib
     BUILD.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=BUILD) as tmp:  # compile aside, then rename: safe for concurrent builds
         out = Path(tmp) / lib.name
-        subprocess.run([cc, *FLAGS, "-o", str(out), str(SOURCE), "-lm"], check=True, capture_output=True, text=True)
+        subprocess.run([cc, *FLAGS, "-o", str(out), str(source), "-lm"], check=True, capture_output=True, text=True)
         os.replace(out, lib)
     return lib
 
@@ -124,3 +126,30 @@ class CReference:
 
 def load(n: int, lower, length, h: float, norm: float) -> CReference:
     return CReference(build(), n, lower, length, h, norm)
+
+
+class CellWalk:
+    """The tuned C right-hand side (spam_cellwalk.c) for n particles of a 2D periodic box, Lucy weight, support h."""
+
+    def __init__(self, lib: Path, n: int, lower, length, h: float, norm: float):
+        self.lib = ctypes.CDLL(str(lib))
+        self.lib.walk_set_threads.restype, self.lib.walk_set_threads.argtypes = None, [ctypes.c_int]
+        self.lib.walk_rhs.restype = _I64
+        self.lib.walk_rhs.argtypes = [_I64, _X, _V1, _V1, _V1, _F64, _F64, _X]
+        self.n, self.h, self.norm = int(n), float(h), float(norm)
+        self.lower = np.ascontiguousarray(lower, dtype=np.float64)
+        self.length = np.ascontiguousarray(length, dtype=np.float64)
+
+    def rhs(self, y: np.ndarray, mass: np.ndarray, dy: np.ndarray) -> np.ndarray:
+        """dy = f(y) for the packed state y = (x, y, vx, vy, e) per row."""
+        if self.lib.walk_rhs(self.n, y, mass, self.lower, self.length, self.norm, self.h, dy):
+            raise ValueError(f"the cell walk needs at least 3 cells of size h = {self.h} along each axis "
+                             f"(box {self.length.tolist()})")
+        return dy
+
+    def set_threads(self, n: int):
+        self.lib.walk_set_threads(int(n))
+
+
+def load_cellwalk(n: int, lower, length, h: float, norm: float) -> CellWalk:
+    return CellWalk(build(WALK_SOURCE), n, lower, length, h, norm)

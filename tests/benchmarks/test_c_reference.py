@@ -80,3 +80,15 @@ def test_same_density_and_accelerations(lattice, c_reference):
     assert np.abs(acc).max() > 1e-3  # the displacement makes real forces
     assert np.abs(dy[:, 4] - e_dot).max() <= TOL * np.abs(e_dot).max()
     assert np.array_equal(dy[:, :2], y[:, 2:4])
+
+
+def test_tuned_cell_walk_computes_the_same_rates(lattice):
+    """The tuned C yardstick (no neighbour table, precomputed periodic shifts, cell-ordered copies) gives our
+    accelerations and energy rates to 1e-12, in the caller's particle order."""
+    y, lower, length = lattice
+    x, nb, count, rho, acc, e_dot = _spam(y, lower, length)
+    walk = spam_pairs.load_cellwalk(len(y), lower, length, H, normalisation(LUCY, 2, H))
+    dy = walk.rhs(np.ascontiguousarray(y), np.ones(len(y)), np.empty_like(y))
+    assert np.abs(dy[:, 2:4] - acc).max() <= TOL * np.abs(acc).max()
+    assert np.abs(dy[:, 4] - e_dot).max() <= TOL * np.abs(e_dot).max()
+    assert np.array_equal(dy[:, :2], y[:, 2:4])
