@@ -240,6 +240,41 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
     return rows
 
 
+def _rayleigh_benard(threads: list[int], repeats: int, N: int = 5000) -> list[dict]:
+    """Rows for the Rayleigh-Benard comparison's workload (viscosity, conduction, gravity, dynamic mirrors; book
+    5.10 scaled to N): RK4 steps with the default skin and with skin 0, particle-updates/s = 4 N / step time."""
+    from comparisons.rayleigh_benard import spam_scene
+    from spam.integrators import rk4
+    from spam.solver import initial_state
+
+    cases = {}
+    for label, skin in (("spam Rayleigh-Benard", None), ("spam Rayleigh-Benard, skin 0", 0.0)):
+        base = spam_scene(N, 3.0, "dynamic")
+        y, model, rates = initial_state(base if skin is None else base.replace({"resolution.skin": skin}))
+        cases[label] = (y, rates)
+    best = {}
+    for repeat in range(repeats + 1):
+        for t in threads:
+            numba.set_num_threads(t)
+            for label, (y, rates) in cases.items():
+                start = time.perf_counter()
+                rates.post_step(rk4(rates, y.copy(), 0.0, 0.2), 0.2)
+                if repeat:
+                    best[(label, t)] = min(best.get((label, t), float("inf")), time.perf_counter() - start)
+    rows = []
+    for label, (y, rates) in cases.items():
+        neighbours = float(rates.evaluate(y, 0.0)["count"].mean())
+        n = rates.m.n_mobile
+        for t in threads:
+            step = best[(label, t)]
+            row = {"benchmark": label, "N": n, "threads": t, "neighbours": round(neighbours, 2),
+                   "rhs_ms": step / 4 * 1e3, "rk4_step_ms": step * 1e3, "particle_updates_per_s": 4 * n / step}
+            if t == 2 and 1 in threads:
+                row["parallel_efficiency"] = best[(label, 1)] / (2.0 * step)
+            rows.append(row)
+    return rows
+
+
 def run(args) -> list[dict]:
     sizes = [10_000] if args.quick else (args.sizes or [10_000, 100_000, 1_000_000])
     threads = _threads(args.threads)
@@ -256,6 +291,7 @@ def run(args) -> list[dict]:
             block = _measure(n_side, threads, repeats if size < 1_000_000 else 3, steps)
             block[0]["memory_B_per_particle"] = memory_in_fresh_process(n_side)
             rows += block
+        rows += _rayleigh_benard(threads, repeats)
         compiled = compile_times()
     finally:
         numba.set_num_threads(configured)

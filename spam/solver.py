@@ -83,8 +83,8 @@ SCHEMA = {
     "resolution": {
         "kernel": Key(str, "lucy", "weight function", choices=tuple(KERNELS)),
         "h": Key(float, doc="support radius of the weight function", check=positive),
-        "skin": Key(float, 0.0, "Verlet skin of the neighbour table and images, in units of h (0: rebuilt at every "
-                                "evaluation)", check=non_negative),
+        "skin": Key(float, 0.1, "Verlet skin of the neighbour table and images, in units of h (0: rebuilt at every "
+                                "evaluation; 0.1 measured fastest)", check=non_negative),
         "density": Key(str, "summation", "density by summation or by the continuity equation",
                        choices=("summation", "continuity")),
         "continuity_start": Key(str, "summed", "initial continuity density: the summed density, or the material's "
