@@ -41,9 +41,8 @@ def compact(x, nb, count, h, periodic, length, out, out_count):
             for a in range(dim):
                 d = image(x[i, a] - x[j, a], periodic[a], length[a])
                 r2 += d * d
-            if r2 < h2:
-                out[i, c] = j
-                c += 1
+            out[i, c] = j  # written always, kept when within h: no branch to mispredict
+            c += r2 < h2
         out_count[i] = c
 
 
