@@ -497,7 +497,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     echo(f"grid reference: {grid.nx} x {grid.ny} zones, {sides} sides, KE = {grid.ke_per_mass * M0:.4f} "
          f"(Richardson limit {conv.get('extrapolated', float('nan')):.4f}, so the grid's own KE error is "
          f"{grid.ke_per_mass * M0 / conv.get('extrapolated', float('nan')) - 1.0:+.2%}), {grid.wall_seconds:.1f} s")
-    rate = measure_throughput(walls[0], sides, dt=dt)
+    # per evaluation, so probed at the default dt: at a --dt beyond the stable step the probe itself would blow up
+    rate = measure_throughput(walls[0], sides)
     plan = [(N, h, w, rem, i) for N, h in runs for w in walls for rem in remedies for i in integrators]
     cost = [predicted_seconds([(N, h)], t_book, dt, rate, i)[0] for N, h, _, _, i in plan]
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
