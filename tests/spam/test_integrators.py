@@ -63,3 +63,23 @@ def test_solver_runs_each_integrator(name):
 
     result = run(scene, progress=False)
     assert abs(result.final["total_energy"] / result.series["total_energy"][0] - 1.0) < 1e-3
+
+
+def test_leapfrog_reuses_its_last_evaluation_unless_the_state_changed():
+    """One evaluation a step; a fresh one when something outside the step changed a velocity (a mirror bounce)."""
+
+    class Oscillator:
+        D, calls = 1, 0
+
+        def __call__(self, y, t):
+            self.calls += 1
+            return np.column_stack([y[:, 1], -y[:, 0]])
+
+    f, y, dt = Oscillator(), np.array([[1.0, 0.0]]), 0.1
+    y = INTEGRATORS["leapfrog"](f, y, 0.0, dt)
+    assert f.calls == 2  # the first step evaluates at its start too
+    y = INTEGRATORS["leapfrog"](f, y, dt, dt)
+    assert f.calls == 3
+    y[:, 1] = -y[:, 1]  # a bounce reverses the velocity
+    INTEGRATORS["leapfrog"](f, y, 2 * dt, dt)
+    assert f.calls == 5
