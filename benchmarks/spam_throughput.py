@@ -13,6 +13,8 @@ Definitions printed with the table:
   same against the tuned cell walk (benchmarks/c/spam_cellwalk.c: no neighbour table, precomputed periodic shifts,
   cell-ordered copies), whose own row counts the same pairs;
 * "skin 0" rebuilds the neighbour table at every evaluation; the other spam rows use the scene's default skin;
+* rhs CPU ms and tuned C ratio (CPU) = the same from the process's CPU time, one thread only: waiting for a core
+  the machine's other jobs hold does not count in it;
 * parallel efficiency = t(1 thread) / (2 t(2 threads));
 * memory = (peak resident set during one RK4 step - resident set before the state existed) / N, in a fresh process;
 * compile time = first call minus later calls, in a fresh process with an empty numba cache (cold) and again with
@@ -216,13 +218,14 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
             for label, timed in cases.items():
                 for quantity, fn in timed.items():
                     calls = steps if quantity == "rk4_step" else 1
-                    start = time.perf_counter()
+                    start, cpu = time.perf_counter(), time.process_time()
                     for _ in range(calls):
                         fn()
                     seconds = (time.perf_counter() - start) / calls
                     if repeat:
-                        key = (label, t, quantity)
-                        best[key] = min(best.get(key, float("inf")), seconds)
+                        for key, value in (((label, t, quantity), seconds),
+                                           ((label, t, quantity, "cpu"), (time.process_time() - cpu) / calls)):
+                            best[key] = min(best.get(key, float("inf")), value)
     neighbours = float(rates.evaluate(y, 0.0)["count"].mean())  # within h (the table also lists the skin's)
     rows = []
     for label, timed in cases.items():
@@ -234,6 +237,10 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
                    "particle_updates_per_s": n / rhs, "pair_interactions_per_s": n * neighbours * PAIR_PASSES[label] / rhs,
                    "C_ratio": best[(C_LABEL, t, "rhs")] / rhs if label != C_LABEL else "",
                    "tuned_C_ratio": best[(WALK_LABEL, t, "rhs")] / rhs if label != WALK_LABEL else ""}
+            if t == 1:  # CPU time: what a shared machine's other jobs do not inflate (one thread only)
+                cpu = best[(label, t, "rhs", "cpu")]
+                row["rhs_cpu_ms"] = cpu * 1e3
+                row["tuned_C_ratio_cpu"] = best[(WALK_LABEL, t, "rhs", "cpu")] / cpu if label != WALK_LABEL else ""
             if t == 2 and 1 in threads:
                 row["parallel_efficiency"] = best[(label, 1, "rhs")] / (2.0 * rhs)
             rows.append(row)
