@@ -16,6 +16,7 @@ from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads,
 from comparisons.outputs import Staged
 from comparisons.solvers import SOLVERS
 from comparisons.verify.flows import FLOWS, WALL_RULES
+from spam.integrators import INTEGRATORS
 from spam.remedies import REMEDIES, remedy_settings
 
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkOSOpenGLRenderWindow")
@@ -149,7 +150,7 @@ def cmd_stability(args) -> int:
 #: options of `spamcv compare` that only some problems use (the others take them as errors)
 RB, SOLIDS = ("rayleigh-benard",), ("tension", "penetration")
 COMPARE_OPTIONS = {"--N": RB, "--sweep": RB, "--walls": RB, "--remedy": RB, "--sides": RB, "--start-from": RB,
-                   "--dt": RB, "--T-floor": RB, "--grid": RB, "--json": RB, "--dx": SOLIDS, "--dt-dx": SOLIDS,
+                   "--dt": RB, "--integrator": RB, "--T-floor": RB, "--grid": RB, "--json": RB, "--dx": SOLIDS, "--dt-dx": SOLIDS,
                    "--fe-element": SOLIDS, "--spam-set": SOLIDS, "--t-load": ("tension",),
                    "--speed": ("penetration",), "--threshold": ("penetration",)}
 
@@ -186,14 +187,16 @@ def cmd_compare(args) -> int:
     else:
         runs = rb.runs_of(args.sweep or "N", args.N, args.h_dx)
         t_book = args.t_end or (1000.0 if start == "grid" else 10000.0)
+    integrators = tuple(args.integrator or ["rk4"])
     for N, h in runs:  # every scene of the sweep validated before the grid runs
         for w in walls:
             for rem in remedies:
-                rb.spam_scene(N, h, w, sides, dt, t_book, T_floor=args.T_floor, remedy=rem)
+                for integrator in integrators:
+                    rb.spam_scene(N, h, w, sides, dt, t_book, T_floor=args.T_floor, remedy=rem, integrator=integrator)
     _threads(args.threads)
     with Staged(out, keep=("cache",)) as tmp:  # the grid reference cached by code version is reused
         report = rb.compare(runs, walls, sides, start, dt, t_book, args.grid or 100, tmp, args.json,
-                            progress=not args.quiet, T_floor=args.T_floor, remedies=remedies)
+                            progress=not args.quiet, T_floor=args.T_floor, remedies=remedies, integrators=integrators)
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 
@@ -347,6 +350,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run length; rayleigh-benard in book time units (H = 50), default 1000 from the grid, "
                         "10000 from rest; tension default 1.2 t_load; penetration default 160")
     c.add_argument("--dt", type=positive_float, help="SPAM time step (RK4; default 0.2, the scenes use 0.05)")
+    c.add_argument("--integrator", nargs="+", choices=list(INTEGRATORS),
+                   help="rayleigh-benard: SPAM time integrators, a row each (default rk4)")
     c.add_argument("--T-floor", type=float, dest="T_floor",
                    help="lowest image temperature at the floor and ceiling mirrors (default: none, the book's rule)")
     c.add_argument("--grid", type=positive_int, help="grid zones across the reference (default 100: 100 x 50)")
