@@ -34,7 +34,8 @@ M0 = 5000.0  # its mass (unit density)
 SWEEPS = {"N": dict(N=(1250, 5000, 20000), h=(3.0,)), "h": dict(N=(5000,), h=(2.0, 2.5, 3.0, 4.0)),
           "joint": dict(N=(1250, 5000, 20000), h=None)}
 JOINT_H = 3.0  # h/dx at N = 5000 on the joint path; h/dx grows like N^(1/4), neighbours like N^(1/2)
-COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book", "steps", "dt",
+COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book",
+           "steps", "dt",
            "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
            "ke_history_difference", "velocity_l2", "temperature_l2", "nusselt_bottom", "nusselt_top",
            "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
@@ -68,7 +69,8 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
     g = base.effects.gravity.g[1] / s
     overrides = [f"domain.upper=[{2.0 * n}, {float(n)}]", f"initial.counts=[{2 * n}, {n}]", f"resolution.h={h_dx}",
                  f"effects.viscosity.nu={nu}", f"effects.heat_conduction.D_T={D}", f"effects.gravity.g=[0.0, {g}]",
-                 f"time.dt={dt}", f"time.integrator={integrator}", f"time.t_end={t_book * s}", f"output.every={max(1, int(round(every_book * s / dt)))}",
+                 f"time.dt={dt}", f"time.integrator={integrator}", f"time.t_end={t_book * s}",
+                 f"output.every={max(1, int(round(every_book * s / dt)))}",
                  "output.snapshots=0", f"scene.name=rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}-{remedy}"]
     overrides += remedy_overrides(remedy, base.effects.keys())
     if sides == "periodic":
@@ -282,7 +284,8 @@ def run_spam(N: int, h_dx: float, grid: GridReference, walls="dynamic", start="g
     walls_heat = 2.0 * scene.effects.heat_conduction.D_T * grid.final.get("delta_T", 1.0)
     converged = grid.converged.get("kinetic_energy", {}).get("extrapolated", float("nan"))
     row = {
-        "scene": scene.name, "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls, "sides": grid.sides, "start": start,
+        "scene": scene.name, "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls,
+        "sides": grid.sides, "start": start,
         "N": result.model.n_mobile, "h_dx": h_dx, "neighbours": float(np.mean(s["neighbours"])),
         "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": dt,
         # against the grid's KE at the same time (its steady value once it is steady, or when started from it)
@@ -318,7 +321,8 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     t_b = np.asarray(s["time"]) * scale
     ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
     row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
-           "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls, "sides": grid.sides, "start": start, "N": rb_n(N),
+           "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls, "sides": grid.sides,
+           "start": start, "N": rb_n(N),
            "h_dx": h_dx,
            "dt": dt, "t_book": float(t_b[-1]), "ke_book": float(ke[-1]), "wall_seconds": run["wall_seconds"],
            "status": f"blown-up: {message}", "git": git_revision()}
@@ -362,7 +366,8 @@ def runs_of(sweep: str, Ns=None, hs=None) -> list[tuple[int, float]]:
     return [(N, h) for N in Ns for h in (hs or plan["h"])]
 
 
-def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float, integrator: str = "rk4") -> list[float]:
+def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float,
+                      integrator: str = "rk4") -> list[float]:
     """Cost of each run: N particles x steps (proportional to H = sqrt(N/2)) x the integrator's evaluations per
     step / throughput, times the neighbour count relative to h/dx = 3 (each pair pass costs in proportion to it)."""
     from spam.integrators import EVALUATIONS
@@ -544,7 +549,8 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
             write()
     finally:
         write()
-        shown = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book", "ke_error",
+        shown = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book",
+                 "ke_error",
                  "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2", "temperature_l2",
                  "nusselt_bottom", "nusselt_top", "budget_residual", "wall_seconds", "particle_updates_per_second")
         echo("\n" + markdown_table(rows, list(shown)))

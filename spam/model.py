@@ -139,7 +139,8 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
         ("grad_v", "grad_T", "temperature") if mat.eos == "ideal_gas" else ("grad_v",)
     pair_forms = tuple(name for name in ("viscosity", "heat_conduction") if name in eff and eff[name].form == "pair")
     m = Model(
-        dim=dim, kernel=KERNELS[res.kernel], h=res.h, skin=res.skin, norm=normalisation(KERNELS[res.kernel], dim, res.h),
+        dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
+        skin=res.skin,
         mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
         boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
         needs=frozenset(needed_fields(listed, av.form if av else None,

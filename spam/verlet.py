@@ -3,7 +3,8 @@ and across steps, until some particle has moved more than skin/2 since the build
 
 Two particles then cannot have closed from beyond h + skin to within h, and an image moves with its twin, so the
 table still lists every pair within h; pairs between h and h + skin weigh zero in every pass (the kernels vanish
-beyond h); each evaluation copies the pairs within h out of the table (`compact`). Results equal those of a table rebuilt at every evaluation up to the order of the sums (round-off).
+beyond h); each evaluation copies the pairs within h out of the table (`compact`). Results equal those of a table
+rebuilt at every evaluation up to the order of the sums (round-off).
 """
 
 from __future__ import annotations
