@@ -53,14 +53,15 @@ def diagnose(out: Path, echo=print) -> list[dict]:
     and at its end."""
     from comparisons.rayleigh_benard import spam_scene
     from comparisons.report import markdown_table
+    from spam.core.result import read_result, scene_name
     from spam.diagnostics import moment_errors
     from spam.solver import initial_state
 
     report = json.loads((Path(out) / "comparison.json").read_text())
     rows = []
     for label, folder in report["run_dirs"].items():
-        run = json.loads((Path(out) / folder / "result.json").read_text())
-        row = next(r for r in report["rows"] if r["scene"] == run["provenance"]["scene"]["scene"]["scene"]["name"])
+        run = read_result(Path(out) / folder)
+        row = next(r for r in report["rows"] if r["scene"] == scene_name(run))
         if str(row.get("status", "")).startswith("blown-up"):
             continue
         scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spam.core.result import read_result
+from spam.core.result import read_result, scene_name
 from spam.core.result.provenance import REPO, code_version
 from comparisons.convergence import observed_order, verdict
 
@@ -322,7 +322,7 @@ def blown_up(run_dir: Path, N: int, h_dx: float, walls: str, grid: GridReference
     s = run["series"]
     t_b = np.asarray(s["time"]) * scale
     ke = np.asarray(s["kinetic_energy"], dtype=float) / s["mass"][-1] * M0
-    row = {**{c: float("nan") for c in COLUMNS}, "scene": run["provenance"]["scene"]["scene"]["scene"]["name"],
+    row = {**{c: float("nan") for c in COLUMNS}, "scene": scene_name(run),
            "solver": "spam", "remedy": remedy, "integrator": integrator, "walls": walls, "sides": grid.sides,
            "start": start, "N": rb_n(N),
            "h_dx": h_dx,
@@ -582,7 +582,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     for label, folder in report["run_dirs"].items():
         run = read_result(out / folder)
         state = np.load(out / folder / run["snapshots"][-1]["npz"])
-        name = run["provenance"]["scene"]["scene"]["scene"]["name"]
+        name = scene_name(run)
         row = next(r for r in report["rows"] if r["scene"] == name)
         if str(row.get("status", "")).startswith("blown-up"):
             continue

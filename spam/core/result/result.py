@@ -61,6 +61,12 @@ def read_result(folder) -> dict:
     return data
 
 
+def scene_name(run: dict) -> str:
+    """The scene name of a run read by `read_result`: its provenance keeps the scene as loaded (the raw tables
+    under provenance.scene.scene), whose [scene] table names it."""
+    return run["provenance"]["scene"]["scene"]["scene"]["name"]
+
+
 class Result:
     """Everything a run produced. With `out_dir` set, each snapshot and the JSON are written as they arrive."""
 
