@@ -11,6 +11,7 @@ import numpy as np
 from spam import eos
 from spam.core.guards import require_eta, require_memory, require_stable_dt
 from spam.core.scene.schema import SceneError
+from spam.integrators import EVALUATIONS
 
 #: bytes per particle besides its neighbour list, and per neighbour-table slot (int32 entry and the pair
 #: temporaries); together 560 bytes at the 26 neighbours of h = 3 spacings, where `spamcv bench --only spam`
@@ -21,7 +22,6 @@ BYTES_PER_EFFECT = 64.0
 #: RK4 is stable for sound at dt c / h below about 0.3 here (book-5.9 at dt = 0.5 keeps its energy history to 2 %,
 #: at dt = 1 it loses 16 %); the limits keep a margin below that
 ACOUSTIC, DIFFUSIVE = 0.25, 0.125
-STAGES = {"rk4": 4, "rk2": 2}
 
 
 def particle_count(scene) -> int:
@@ -120,4 +120,4 @@ def check_limits(scene, steps: int) -> None:
     N = particle_count(scene)
     require_memory(memory_bytes(scene), f"the state of {N} particles ({neighbours(scene):.3g} neighbours each)")
     require_stable_dt(scene.time.dt, dt_limits(scene), scene.time.unchecked_dt)
-    require_eta(float(N) * steps * STAGES[scene.time.integrator], f"{steps} steps of {N} particles")
+    require_eta(float(N) * steps * EVALUATIONS[scene.time.integrator], f"{steps} steps of {N} particles")
