@@ -102,5 +102,4 @@ def run(scene, snapshots: int = 10, progress: bool = False) -> dict:
             "frequency": float(np.sqrt((v ** 2).sum() / (u ** 2).sum())),
             "harmonic_frequency": float(np.sqrt(u0 @ K @ u0 / (u0 @ u0))),
             "rms_displacement": float(np.sqrt((u[-1] ** 2).sum(axis=1).mean())),
-            "snapshot_times": np.array([s["time"] for s in result.snapshots]), "displacements": u,
-            "sites": sites, "wall_seconds": result.wall_seconds, "result": result}
+            "displacements": u, "sites": sites, "result": result}

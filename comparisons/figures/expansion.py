@@ -56,7 +56,7 @@ def run(changes: dict | None = None, snapshots: int = 2) -> dict:
             "momentum_error": float(np.hypot(s["momentum_x"], s["momentum_y"]).max() / mass),
             "rho_range": (float(s["rho_min"][-1]), float(s["rho_max"][-1])), "times": times, "front": front,
             "x0": frames[0], "x": frames[-1], "edge": edge, "t_end": float(times[-1]),
-            "wall_seconds": r.wall_seconds, "result": r}
+            "result": r}
 
 
 def figure_7_6(out: Path, quick: bool) -> list[dict]:
@@ -92,5 +92,7 @@ def figure_7_6(out: Path, quick: bool) -> list[dict]:
                        r["interpenetration"], "book 8.4: considerable with plain SPAM, none with XSPH"),
             book_entry(f"{label}: energy error max |E - E0| / E0", 0.0, r["energy_error"], "book: conserved"),
             book_entry(f"{label}: momentum error max |P| / M", 0.0, r["momentum_error"], "book: conserved"),
+            book_entry(f"{label}: rho_max - rho_min at t = {r['t_end']:g}", float("nan"),
+                       r["rho_range"][1] - r["rho_range"][0], "book: a slow approach to the uniform density 1"),
         ]
     return entries
