@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.report import write_csv, write_json
+from comparisons.report import write_csv
+from spam.core.jsonio import write_json
 from comparisons.solvers import load_scene
 from spam.core.result import SimulationError
 

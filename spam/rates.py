@@ -22,8 +22,10 @@ from spam.boundaries import Ghosts, reflect_walls, wrap_sheared
 from spam.model import Model
 from spam.neighbours import CellList, wrap
 from spam.core.solids.stress import deviator_rate, yield_and_fail
+from spam.gradient_correction import correction_matrices, kernel_moments
 from spam.pair_forms import pair_forms
 from spam.threads import threads_for
+from spam.verlet import Skin, compact
 
 EMPTY1 = np.zeros(0)
 EMPTY2 = np.zeros((0, 0))
@@ -53,9 +55,15 @@ class Rates:
         self.length = np.where(self.periodic, b.length, 1.0)
         fixed = np.array([k == "fixed" for k in b.kinds])
         reach = np.where(fixed, FIXED_LAYER_REACH * model.h, 0.0)  # room for the fixed wall particles
-        self.cells = CellList(D, model.h, b.lower - reach, b.upper + reach, self.periodic)
+        # the Verlet skin (spam/verlet.py): none in a sheared box, whose images slide; within half a periodic box
+        half_box = np.where(self.periodic, 0.5 * b.length, np.inf).min()
+        skin = 0.0 if b.sheared else max(0.0, min(model.skin * model.h, half_box - model.h))
+        self.skin = Skin(skin, self.periodic, self.length)
+        self.cells = CellList(D, model.h + skin, b.lower - reach, b.upper + reach, self.periodic)
         self.walled = any(k in ("mirror", "fixed") for k in b.kinds) and not b.sheared
-        self.ghosts = Ghosts(b, model.h) if b.has_ghosts else None
+        self.ghosts = Ghosts(b, model.h + skin) if b.has_ghosts else None
+        self._twin_built = None  # the images' numbering at the last build of the table
+        self.within = (np.zeros((0, 0), dtype=np.int32), np.zeros(0, dtype=np.int32))  # its pairs within h
         self.shear_rate = b.shear_rate if b.sheared else 0.0
         self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
         self.y_centre = 0.5 * (b.lower[1] + b.upper[1]) if b.sheared else 0.0
@@ -141,15 +149,28 @@ class Rates:
         m, D, N = self.m, self.D, y.shape[0]
         x = self.positions(y, t)
         v = np.ascontiguousarray(y[:, D:2 * D])
+        # a build of the images elsewhere (comparisons sample fields through them) renumbers them: rebuild too
+        rebuild = self.skin.stale(x) or (self.ghosts is not None and self.ghosts.count and
+                                         self.ghosts.twin is not self._twin_built)
         if self.ghosts is not None:
-            gx = self.ghosts.build(x, t)
+            gx = self.ghosts.build(x, t) if rebuild else self.ghosts.move(x)
             X = np.concatenate([x, gx])
             ghost_mirror = self.ghosts.is_mirror
         else:
             X = np.ascontiguousarray(x)
             ghost_mirror = np.zeros(0, dtype=np.bool_)
-        nb, count = self.cells.build(X, N)
-        self.calls["neighbours"] += 1
+        if rebuild:
+            nb, count = self.cells.build(X, N)
+            self.skin.built(x)
+            self._twin_built = self.ghosts.twin if self.ghosts is not None else None
+            self.calls["neighbours"] += 1
+        else:
+            nb, count = self.cells.neighbours, self.cells.count
+        if self.skin.skin > 0.0:  # the pairs within h
+            if self.within[0].shape != nb.shape:
+                self.within = (np.empty_like(nb), np.empty_like(count))
+            compact(X, nb, count, m.h, self.periodic, self.length, *self.within)
+            nb, count = self.within
         mass = self._extend("scalar", m.mass)
         geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
         # the wall each boundary point stands for, for the walls' energy budget [book 5.10]
@@ -262,8 +283,14 @@ class Rates:
             kappa = self._conductivity(rho_all) if m.conduction_pair else EMPTY1
             account = source is not None
             pair_heat, pair_work = (np.empty((N, 2 * D)), np.empty((N, 2 * D))) if account else (EMPTY2, EMPTY2)
-            pair_forms(X, v_all, T_all if T_all is not None else EMPTY1, mass, rho_all, P_pair, shear, normal,
-                       kappa, nb, count, *geometry, self.shear_rate,
+            correction = EMPTY3
+            if m.pressure_correction:  # L_i = M_i^-1, first-order consistent pair gradients
+                first, correction = self._field("first_moments", (N, D, D)), self._field("correction", (N, D, D))
+                kernel_moments(X, mass, rho_all, nb, count, *geometry, EMPTY2, first)
+                correction_matrices(first, correction)
+                self.calls["gradient_correction"] += 1
+            pair_forms(X, v_all, T_all if T_all is not None else EMPTY1, mass, rho_all, P_pair, correction,
+                       m.pressure_conservative, shear, normal, kappa, nb, count, *geometry, self.shear_rate,
                        source if account else EMPTY1.astype(np.int64), acc, e_dot, pair_heat, pair_work)
             self.calls["pair_forms"] += 1
         if "torque_correction" in self.has and s_tensor.size:  # cancel the pair forces' torque [book 8.9]
@@ -348,6 +375,21 @@ class Rates:
         if T is not None:
             out["T"] = T
         return out
+
+    def kernel_moments(self, y: np.ndarray, t: float):
+        """The arrangement's zeroth and first kernel moments at each particle (spam/gradient_correction.py), the
+        errors a pressure feels on it: (N, D) and (N, D, D), zero and the identity on a lattice."""
+        m, D, N = self.m, self.D, y.shape[0]
+        x = self.positions(y, t)
+        X = np.concatenate([x, self.ghosts.build(x, t)]) if self.ghosts is not None else np.ascontiguousarray(x)
+        rho = self.evaluate(y, t, summed_density=True)["rho"]
+        nb, count = self.cells.build(X, N)
+        self.skin.reference = None  # this table is not the one the skin tracks: the next evaluation rebuilds
+        mass = self._extend("scalar", m.mass)
+        zeroth, first = np.empty((N, D)), np.empty((N, D, D))
+        kernel_moments(X, mass, self._extend("scalar", rho), nb, count, m.kernel, m.norm, m.h, self.periodic,
+                       self.length, zeroth, first)
+        return zeroth, first
 
     def __call__(self, y: np.ndarray, t: float) -> np.ndarray:
         return self.evaluate(y, t)["dy"]

@@ -13,6 +13,7 @@ from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, square, triangular
 from spam import lyapunov
+from spam.limits import check_limits, particle_count
 from spam.model import model_from_scene
 from spam.portable_random import PortableRandom
 from spam.projectile import SCHEMA as PROJECTILE, attach
@@ -84,6 +85,8 @@ SCHEMA = {
     "resolution": {
         "kernel": Key(str, "lucy", "weight function", choices=tuple(KERNELS)),
         "h": Key(float, doc="support radius of the weight function", check=positive),
+        "skin": Key(float, 0.1, "Verlet skin of the neighbour table and images, in units of h (0: rebuilt at every "
+                                "evaluation; 0.1 measured fastest)", check=non_negative),
         "density": Key(str, "summation", "density by summation or by the continuity equation",
                        choices=("summation", "continuity")),
         "continuity_start": Key(str, "summed", "initial continuity density: the summed density, or the material's "
@@ -95,10 +98,15 @@ SCHEMA = {
         "steps": Key(int, 0, "number of steps (or give t_end)", check=non_negative),
         "t_end": Key(float, 0.0, "end time (steps = round(t_end/dt))", check=non_negative),
         "integrator": Key(str, "rk4", "time integrator", choices=tuple(INTEGRATORS)),
+        "unchecked_dt": Key(bool, False, "run even when dt exceeds the acoustic, viscous or conductive stability "
+                                         "limit (spam/limits.py)"),
     },
     "output": {
         "every": Key(int, 10, "diagnostics every this many steps", check=positive),
         "snapshots": Key(int, 0, "field snapshot every this many steps (0: first and last)", check=non_negative),
+        "checkpoint_every": Key(int, 0, "full checkpoint (checkpoint.npz, to resume from) at the first observation "
+                                        "after this many steps (0: by time only)", check=non_negative),
+        "checkpoint_minutes": Key(float, 10.0, "full checkpoint at least this often in wall time", check=positive),
     },
     "projectile": PROJECTILE,
     "effects": Table(effect_schemas(), "physical terms, one table each"),
@@ -309,11 +317,12 @@ def check(scene):
     if (t.steps > 0) == (t.t_end > 0):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
     lyapunov.check(scene, steps_of(scene))
+    check_limits(scene, steps_of(scene))  # memory, time step and length, before any particle is placed
     ini = scene.initial
     if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
         raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
                          f"gas in 2 or 3 dimensions")
-    if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < len(initial_positions(scene, _random(scene)))
+    if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < particle_count(scene)
                      or ini.kick[0] != int(ini.kick[0])):
         raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "
                          f"components], the index a particle's")
@@ -336,6 +345,15 @@ def check(scene):
         raise SceneError("effect 'tensile_failure' tests the mean stress -P: list effect 'pressure' too")
     if "artificial_stress" in eff and "pressure" not in eff:
         raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
+    if "pressure" in eff and eff.pressure.correction != "none" and eff.pressure.form != "difference":
+        raise SceneError(f"key 'effects.pressure.correction' = {eff.pressure.correction!r}: corrects the difference "
+                         f"form; needs effects.pressure.form = 'difference' (got {eff.pressure.form!r})")
+    if "pressure" in eff and eff.pressure.energy == "conservative" and (
+            eff.pressure.form != "difference" or eff.pressure.correction != "none" or "sheared" in kinds):
+        raise SceneError(f"key 'effects.pressure.energy' = 'conservative': the adjoint work of the uncorrected "
+                         f"difference form in the lab frame; needs effects.pressure.form = 'difference', "
+                         f"correction = 'none' and no sheared boundary (got form {eff.pressure.form!r}, correction "
+                         f"{eff.pressure.correction!r}, boundaries {kinds!r})")
     if "particle_shifting" in eff and ("sheared" in kinds or "open" in kinds):
         raise SceneError(f"effect 'particle_shifting' pushes particles out through a free surface and is not "
                          f"defined in a sheared box: it needs periodic, mirror, fixed or reflecting boundaries "
@@ -368,9 +386,15 @@ def steps_of(scene) -> int:
     return t.steps or int(round(t.t_end / t.dt))
 
 
-def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam") -> Result:
+#: what the right-hand side carries from one step to the next besides the state y, kept in every checkpoint
+CARRIED = ("failed", "reflection_energy")
+
+
+def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam",
+        resume: bool = False) -> Result:
     """Integrate the scene; `state_factory(scene) -> (y0, model, rates)` lets molecular dynamics (and starts from
-    another solver's state) share the loop. The result carries `.state`, `.model` and `.rates` of the end."""
+    another solver's state) share the loop. `resume`: continue from the checkpoint in `out_dir`. The result
+    carries `.state`, `.model` and `.rates` of the end."""
     y, model, rates = state_factory(scene)
     dt, n_steps = scene.time.dt, steps_of(scene)
     step = INTEGRATORS[scene.time.integrator]
@@ -381,15 +405,26 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         resolution["kernel"] = scene.resolution.kernel
     result = Result(solver_name, scene, out_dir, resolution=resolution)
     clock = {"t": 0.0, "y": y}
+    first = 0
+    if resume:
+        first, saved = result.restore(out_dir)
+        clock["t"], clock["y"] = float(saved["time"]), saved["y"]
+        for name in CARRIED:
+            if name in saved:
+                setattr(rates, name, saved[name] if saved[name].ndim else float(saved[name]))
     twin = None
     if "lyapunov" in scene.diagnostics:  # a second trajectory with its own right-hand side [book 6.8]
         _, twin_model, twin_rates = state_factory(scene)
-        twin = lyapunov.Twin(scene.diagnostics.lyapunov, y.copy(), twin_model, twin_rates, step, dt)
+        twin = lyapunov.Twin(scene.diagnostics.lyapunov, clock["y"].copy(), twin_model, twin_rates, step, dt)
 
-    def advance():
-        y_new = step(rates, clock["y"], clock["t"], dt)
-        clock["t"] += dt
-        clock["y"] = rates.post_step(y_new, clock["t"])
+    def checkpoint(n):
+        carried = {name: getattr(rates, name) for name in CARRIED if hasattr(rates, name)}
+        result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **carried})
+
+    def advance():  # time and state change together, so that an interrupt saves a consistent pair
+        t_new = clock["t"] + dt
+        y_new = rates.post_step(step(rates, clock["y"], clock["t"], dt), t_new)
+        clock["t"], clock["y"] = t_new, y_new
         if twin is not None:
             twin.advance(clock["y"], clock["t"])
 
@@ -410,7 +445,8 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         points = np.zeros((model.n, 3))
         points[:, :D] = f["x"]
         data = {"velocity": np.pad(f["v"], ((0, 0), (0, 3 - D))), "internal_energy": f["e"]}
-        data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P")) if key in f})
+        data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P"), ("temperature", "T"))
+                     if key in f})
         if "stress" in f:  # the full stress (solids, viscous fluids) and the plastic strain [book 9.7]
             data.update({f"stress_{'xyz'[a]}{'xyz'[b]}": f["stress"][:, a, b] for a in range(D) for b in range(a, D)})
         if "plastic_strain" in f:
@@ -420,7 +456,9 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
 
     run_steps(result, n_steps, advance, observe, lambda: health(clock["fields"]), state, save,
               observe_every=scene.output.every, snapshot_every=scene.output.snapshots,
-              clock=lambda: clock["t"], progress=progress, label=scene.name)
+              clock=lambda: clock["t"], progress=progress, label=scene.name, checkpoint=checkpoint,
+              checkpoint_every=scene.output.checkpoint_every,
+              checkpoint_seconds=60.0 * scene.output.checkpoint_minutes, first_step=first)
     result.final = {k: v[-1] for k, v in result.series.items()}
     if twin is not None:
         result.final["lyapunov"] = twin.summary()

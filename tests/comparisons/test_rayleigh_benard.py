@@ -69,6 +69,8 @@ def test_observed_order_and_floor():
     assert floored["floor"] == pytest.approx(0.02, rel=1e-6) and floored["order_with_floor"] == pytest.approx(1.5)
     flat = rb.observed_order(x[:3], [0.3, 0.31, 0.29])
     assert not flat["converges"]
+    constant = rb.observed_order(x[:3], 0.0042 * x[:3] ** -1e-9)  # p = 1e-9 +- 1e-16 is no order
+    assert not constant["converges"]
     assert "does not converge" in rb.verdict("ke", flat)
     assert "too few" in rb.verdict("ke", rb.observed_order(x[:2], [0.2, 0.1]))
     crossing = rb.observed_order(x[:3], [-0.9, -0.2, 0.15])
@@ -140,6 +142,21 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
     rows = list(csv.DictReader((tmp_path / "rows.csv").read_text().splitlines()))
     assert [r["solver"] for r in rows] == ["fd", "spam"] and rows[1]["N"] == "450"
     assert len(json.loads((tmp_path / "comparison.json").read_text())["rows"]) == 2
+
+
+def test_a_sweep_that_would_not_end_is_refused_before_its_runs(tmp_path, grid, monkeypatch):
+    """At the measured speed the predicted cost of each run is checked before the first one starts."""
+    from spam.core.scene import SceneError
+
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
+             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
+    monkeypatch.setattr(rb, "measure_throughput", lambda *a, **k: 1.0)  # one particle-update per second
+    monkeypatch.setattr(rb, "run_spam", lambda *a, **k: pytest.fail("a run started"))
+    with pytest.raises(SceneError, match="days"):
+        rb.compare([(450, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 1000.0, 100, tmp_path, progress=False,
+                   echo=lambda *_: None)
 
 
 def test_average_uses_the_runs_weight_function():

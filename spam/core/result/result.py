@@ -1,34 +1,64 @@
-"""A solver's result: provenance, time series, snapshots (VTU through meshio plus raw npz), final diagnostics."""
+"""A solver's result: provenance, time series (in result.json and series.csv), snapshots (VTU through meshio, each
+stamped with its time and listed in fields.pvd, plus raw npz), final diagnostics."""
 
 from __future__ import annotations
 
+import csv
+import io
+import itertools
 import json
+import os
+import platform
+import re
 from pathlib import Path
 
 import numpy as np
 
+from spam.core.jsonio import dumps, plain, write_json
 from spam.core.result.provenance import provenance
+
+
+#: the file of a run's full checkpoint, in its output folder
+CHECKPOINT = "checkpoint.npz"
 
 
 class SimulationError(RuntimeError):
     """A run stopped because its state stopped being physical (NaN, negative density, tangled element)."""
 
 
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    if isinstance(x, (np.floating, float)):
-        x = float(x)
-        return x if np.isfinite(x) else repr(x)
-    if isinstance(x, (np.integer,)):
-        return int(x)
-    if isinstance(x, (np.bool_,)):
-        return bool(x)
-    return x
+def _write_text(path: Path, text: str):
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def _stamp_time(path: Path, time: float):
+    """Put the snapshot's time into its VTU as the field TimeValue, which ParaView reads (meshio writes none)."""
+    text = path.read_text(encoding="utf-8")
+    stamp = (f'<FieldData>\n<DataArray type="Float64" Name="TimeValue" NumberOfTuples="1" format="ascii">'
+             f"{time!r}</DataArray>\n</FieldData>\n")
+    _write_text(path, text.replace("<UnstructuredGrid>\n", "<UnstructuredGrid>\n" + stamp, 1))
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+def read_result(folder) -> dict:
+    """The result.json of a run folder. A run whose file still says 'running' while its process (on this host) is
+    gone was killed without a chance to write (SIGKILL, power, out of memory): its status reads 'killed'."""
+    data = json.loads((Path(folder) / "result.json").read_text())
+    prov = data.get("provenance", {})
+    if data.get("status") == "running" and prov.get("host") == platform.node() and prov.get("pid") \
+            and not _alive(int(prov["pid"])):
+        data["status"] = "killed"
+    return data
 
 
 class Result:
@@ -68,6 +98,7 @@ class Result:
 
                 path = self.out_dir / "fields" / f"fields_{tag}.vtu"
                 meshio.write(path, mesh)
+                _stamp_time(path, time)
                 entry["vtu"] = str(path.relative_to(self.out_dir))
             if arrays is not None:
                 path = self.out_dir / "fields" / f"state_{tag}.npz"
@@ -77,7 +108,16 @@ class Result:
             entry["arrays"] = arrays
         self.snapshots.append(entry)
         self.write()
+        if "vtu" in entry:
+            self._write_collection()
         return entry
+
+    def _write_collection(self):
+        """fields.pvd: the numbered VTU snapshots with their times, one ParaView time series per run."""
+        sets = "".join(f'  <DataSet timestep="{s["time"]!r}" part="0" file="{s["vtu"]}"/>\n' for s in self.snapshots
+                       if "vtu" in s and re.fullmatch(r"fields/fields_\d+\.vtu", s["vtu"]))
+        _write_text(self.out_dir / "fields.pvd", '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                    f"<Collection>\n{sets}</Collection>\n</VTKFile>\n")
 
     def snapshot_arrays(self, index: int = -1) -> dict:
         """The raw arrays of a snapshot, from memory or from its npz file."""
@@ -86,10 +126,39 @@ class Result:
             return entry["arrays"]
         return dict(np.load(self.out_dir / entry["npz"]))
 
+    # -- checkpoints --------------------------------------------------------------------------
+    def write_checkpoint(self, step: int, arrays: dict):
+        """checkpoint.npz: the solver's full state `arrays` at `step` with this result (series, snapshots, wall
+        time) as it stands, written atomically (a temporary file, then a rename), and result.json with it."""
+        if self.out_dir is None:
+            return
+        tmp = self.out_dir / ".checkpoint.tmp.npz"
+        np.savez(tmp, step=step, result=dumps(self.to_dict(), indent=None), **arrays)
+        tmp.replace(self.out_dir / CHECKPOINT)
+        self.write()
+
+    def discard_checkpoint(self):
+        """A finished run needs no checkpoint."""
+        if self.out_dir is not None:
+            (self.out_dir / CHECKPOINT).unlink(missing_ok=True)
+
+    def restore(self, folder) -> tuple[int, dict]:
+        """Take series, snapshots, counters and wall time from the checkpoint in `folder`; returns its step and
+        the solver's arrays. The provenance says which run was resumed."""
+        with np.load(Path(folder) / CHECKPOINT, allow_pickle=False) as data:
+            saved = json.loads(str(data["result"]))
+            arrays = {k: data[k] for k in data.files if k not in ("step", "result")}
+            step = int(data["step"])
+        self.series = {k: [float("nan") if v is None else v for v in values] for k, values in saved["series"].items()}
+        self.snapshots = saved["snapshots"]
+        self.wall_seconds = saved["wall_seconds"]
+        self.provenance["resumed"] = {"step": step, "from": saved["provenance"]}
+        return step, arrays
+
     # -- output -------------------------------------------------------------------------------
     def to_dict(self) -> dict:
         snaps = [{k: v for k, v in s.items() if k != "arrays"} for s in self.snapshots]
-        return _jsonable({
+        return plain({
             "solver": self.solver,
             "status": self.status,
             "provenance": self.provenance,
@@ -104,7 +173,13 @@ class Result:
     def write(self):
         if self.out_dir is None:
             return
-        self.out_dir.mkdir(parents=True, exist_ok=True)
-        tmp = self.out_dir / "result.json.tmp"
-        tmp.write_text(json.dumps(self.to_dict(), indent=1))
-        tmp.replace(self.out_dir / "result.json")
+        write_json(self.out_dir / "result.json", self.to_dict())
+        self._write_series_csv()
+
+    def _write_series_csv(self):
+        """series.csv: the time series, one column per quantity, one row per observation."""
+        out = io.StringIO()
+        writer = csv.writer(out)
+        writer.writerow(self.series)
+        writer.writerows(itertools.zip_longest(*self.series.values(), fillvalue=""))
+        _write_text(self.out_dir / "series.csv", out.getvalue())
