@@ -261,3 +261,21 @@ def test_correction_matrices_are_the_inverse_moments_or_the_identity_where_singu
     assert not ok[0] and ok.sum() > 100
     assert np.abs(L[ok] - np.linalg.inv(M[ok])).max() < 1e-12
     assert np.array_equal(L[~ok], np.broadcast_to(np.eye(dim), L[~ok].shape))
+
+
+def test_shifting_keeps_a_stirred_arrangement_ordered():
+    """A lattice stirred by random velocities (Mach ~0.2) is disordered within ten time units: its first-moment
+    error |M - I| grows from the lattice's 0.003 to 0.18 under the difference pressure and pair viscosity; with
+    particle shifting on top it stays at a third of that (measured 0.067). That is what lets the Rayleigh-Benard
+    comparison meet the grid (README, "Kept ordered")."""
+    from spam.diagnostics import moment_errors
+
+    ends = []
+    for shifting in (False, True):
+        effects = {"pressure": {"form": "difference"}, "viscosity": {"nu": 0.1, "form": "pair"}}
+        if shifting:
+            effects["particle_shifting"] = {}
+        result = solver.run(load_scene(fluid(n=16, effects=effects, displacement=0.0, dt=0.05, steps=200)),
+                            progress=False)
+        ends.append(moment_errors(result.rates, result.state, 10.0)["first_moment"])
+    assert ends[0] > 0.12 and ends[1] < 0.5 * ends[0]
