@@ -8,6 +8,7 @@
 * ``pair-viscosity``: viscosity and heat conduction as direct pair differences (spam/pair_forms.py), which damp
   particle-scale noise that the book's nested gradient form cannot see;
 * ``shifting``: the delta+-SPH shifting velocity with its convective corrections (spam/shifting.py);
+  ``shifting-lind`` the Fickian law of Lind et al. 2012 without the anti-clumping term;
 * ``wendland-c4``: Wendland's C4 weight function instead of Lucy's (smoother pair forces, no pairing instability
   at large neighbour counts; Dehnen and Aly 2012), best with the joint limit's growing h/dx;
 * ``gradient-correction``: the difference pressure with kernel-gradient-corrected pair gradients
@@ -35,6 +36,7 @@ REMEDIES: dict[str, dict] = {
     "hydrostatic-images": {"effects.pressure.images": "hydrostatic"},
     "pair-viscosity": {"effects.viscosity.form": "pair", "effects.heat_conduction.form": "pair"},
     "shifting": {"effects.particle_shifting": {}},
+    "shifting-lind": {"effects.particle_shifting": {}, "effects.particle_shifting.law": "lind"},
     "wendland-c4": {"resolution.kernel": "wendland_c4"},
 }
 REMEDIES["recommended"] = {**REMEDIES["difference-pressure"], **REMEDIES["pair-viscosity"],
