@@ -51,24 +51,17 @@ def transport_rate(scene, y: np.ndarray, effect: str) -> float:
 def diagnose(out: Path, echo=print) -> list[dict]:
     """One row per finished SPAM run of the comparison in `out`: moment errors and transport rates at its start
     and at its end."""
-    from comparisons.rayleigh_benard import spam_scene
+    from comparisons.rayleigh_benard import finished_runs
     from comparisons.report import markdown_table
-    from spam.core.result import read_result, scene_name
     from spam.diagnostics import moment_errors
     from spam.solver import initial_state
 
     report = json.loads((Path(out) / "comparison.json").read_text())
     rows = []
-    for label, folder in report["run_dirs"].items():
-        run = read_result(Path(out) / folder)
-        row = next(r for r in report["rows"] if r["scene"] == scene_name(run))
-        if str(row.get("status", "")).startswith("blown-up"):
-            continue
-        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
-                           T_floor=report.get("T_floor"), remedy=row.get("remedy", "book"))
+    for label, folder, run, row, scene in finished_runs(out, report):
         _, _, rates = initial_state(scene)
         for when, snapshot in (("start", run["snapshots"][0]), ("end", run["snapshots"][-1])):
-            state = np.load(Path(out) / folder / snapshot["npz"])
+            state = np.load(folder / snapshot["npz"])
             y, t = state["y"], float(state["time"])
             rows.append({"run": label, "when": when, "ke_field_error": row["ke_field_error"],
                          **moment_errors(rates, y, t),

@@ -567,6 +567,20 @@ def compare(runs, walls=("dynamic",), sides="rigid", start="grid", dt=0.2, t_boo
     return report
 
 
+def finished_runs(out: Path, report: dict):
+    """(label, run folder, result.json, its row, its scene) of every SPAM run of the comparison in `out` that did
+    not blow up; the scene rebuilt with the run's own remedy and integrator."""
+    for label, folder in report["run_dirs"].items():
+        run = read_result(Path(out) / folder)
+        row = next(r for r in report["rows"] if r["scene"] == scene_name(run))
+        if str(row.get("status", "")).startswith("blown-up"):
+            continue
+        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
+                           T_floor=report.get("T_floor"), remedy=row.get("remedy", "book"),
+                           integrator=row.get("integrator", "rk4"))
+        yield label, Path(out) / folder, run, row, scene
+
+
 def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     """Re-evaluate the field measures (L2 errors, smoothed-field KE) of the finished runs in `out` with the current
     code, from each run's final snapshot, and rewrite the rows; the runs themselves are not repeated."""
@@ -579,16 +593,8 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     report = json.loads((out / "comparison.json").read_text())
     report["rows"] = nan_for_null(report["rows"])
     grid = grid_reference(report["grid"]["sides"], report["grid"]["nx"], cache=out / "cache", progress=progress)
-    for label, folder in report["run_dirs"].items():
-        run = read_result(out / folder)
-        state = np.load(out / folder / run["snapshots"][-1]["npz"])
-        name = scene_name(run)
-        row = next(r for r in report["rows"] if r["scene"] == name)
-        if str(row.get("status", "")).startswith("blown-up"):
-            continue
-        scene = spam_scene(row["N"], row["h_dx"], row["walls"], row["sides"], row["dt"], row["t_book"],
-                           T_floor=report.get("T_floor"), remedy=row.get("remedy", "book"),
-                           integrator=row.get("integrator", "rk4"))
+    for label, folder, run, row, scene in finished_runs(out, report):
+        state = np.load(folder / run["snapshots"][-1]["npz"])
         _, _, rates = initial_state(scene)
         H = scene.domain.upper[1] - scene.domain.lower[1]
         t = float(state["time"])

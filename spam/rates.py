@@ -382,13 +382,14 @@ class Rates:
         m, D, N = self.m, self.D, y.shape[0]
         x = self.positions(y, t)
         X = np.concatenate([x, self.ghosts.build(x, t)]) if self.ghosts is not None else np.ascontiguousarray(x)
-        rho = self.evaluate(y, t, summed_density=True)["rho"]
         nb, count = self.cells.build(X, N)
         self.skin.reference = None  # this table is not the one the skin tracks: the next evaluation rebuilds
         mass = self._extend("scalar", m.mass)
+        geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
+        rho = np.empty(N)  # the summed density, whatever the scene evolves: V_j = m_j / rho_j of the arrangement
+        passes.density(X, mass, nb, count, *geometry, rho)
         zeroth, first = np.empty((N, D)), np.empty((N, D, D))
-        kernel_moments(X, mass, self._extend("scalar", rho), nb, count, m.kernel, m.norm, m.h, self.periodic,
-                       self.length, zeroth, first)
+        kernel_moments(X, mass, self._extend("scalar", rho), nb, count, *geometry, zeroth, first)
         return zeroth, first
 
     def __call__(self, y: np.ndarray, t: float) -> np.ndarray:
