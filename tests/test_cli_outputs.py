@@ -3,6 +3,8 @@ holding files needs --overwrite (and then keeps no stale file), a failed run lea
 
 import json
 
+import pytest
+
 from comparisons.cli import main
 from comparisons.outputs import Staged
 from tests.conftest import SCENES
@@ -53,12 +55,9 @@ def test_a_kept_cache_is_linked_not_moved(tmp_path):
     (out / "cache").mkdir(parents=True)
     (out / "cache" / "grid.npz").write_bytes(b"grid")
     (out / "rows.csv").write_text("old")
-    try:
-        with Staged(out, keep=("cache",)) as tmp:
-            assert (tmp / "cache" / "grid.npz").read_bytes() == b"grid"
-            raise KeyboardInterrupt
-    except KeyboardInterrupt:
-        pass
+    with pytest.raises(KeyboardInterrupt), Staged(out, keep=("cache",)) as tmp:
+        assert (tmp / "cache" / "grid.npz").read_bytes() == b"grid"
+        raise KeyboardInterrupt
     assert (out / "rows.csv").read_text() == "old" and (out / "cache" / "grid.npz").exists()
     with Staged(out, keep=("cache",)) as tmp:
         (tmp / "rows.csv").write_text("new")
