@@ -373,6 +373,10 @@ class Ghosts:
 
         return mirror_deviator(s, self.twin, self.sign)
 
+    def scalar_gradient(self, grad: np.ndarray) -> np.ndarray:
+        """The gradient of a scalar copied to the images (density): the twin's, reflected."""
+        return np.concatenate([grad, grad[self.twin] * self.sign])
+
     def temperature_gradient(self, grad_T: np.ndarray) -> np.ndarray:
         g = grad_T[self.twin] * self.sign * self.T_scale[:, None]
         return np.concatenate([grad_T, g])

@@ -37,7 +37,7 @@ def diagnostics(model, fields: dict) -> dict:
     elastic = 0.0
     if "deviator" in fields:  # stored shear energy, sum of m/rho (s_xx^2 + s_xy^2) / (2 eta) [book 9.7]
         s = fields["deviator"][:n]
-        elastic = float((m / fields["rho"][:n] * (s[:, 0] ** 2 + s[:, 1] ** 2)).sum()) / (2.0 * model.elastic_eta)
+        elastic = float((m / fields["rho"][:n] * (s[:, 0] ** 2 + s[:, 1] ** 2)).sum()) / (2.0 * model.effect("elasticity").shear_modulus)
         out["elastic_energy"] = elastic
     ball = 0.0
     if "ball" in fields:  # the rigid ball of book 9.11: its motion, momentum and contact energy count in the totals

@@ -27,7 +27,7 @@ ACOUSTIC, DIFFUSIVE = 0.25, 0.125
 def particle_count(scene) -> int:
     """The number of particles the scene's initial state will have (wall particles not counted)."""
     ini = scene.initial
-    if ini.lattice in ("square", "triangular"):
+    if ini.lattice in ("square", "triangular", "glass"):
         return int(np.prod(ini.counts, dtype=float)) if ini.counts else 0
     if ini.lattice == "random":
         return ini.N
@@ -42,7 +42,7 @@ def number_density(scene) -> float:
     """Particles per unit volume at the start: the lattice's, or N over the region they fill."""
     ini, dom = scene.initial, scene.domain
     dim = dom.dimension
-    if ini.lattice in ("square", "triangular"):
+    if ini.lattice in ("square", "triangular", "glass"):
         if ini.spacing:
             return (2.0 / math.sqrt(3.0) if ini.lattice == "triangular" else 1.0) / ini.spacing ** dim
         return ini.density

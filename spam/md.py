@@ -17,14 +17,16 @@ import numpy as np
 
 from spam import lyapunov, solver as spam_solver
 from spam.kernels import KERNELS, kernel, normalisation
-from spam.model import boundaries_from_scene, windows_of
+from spam.model import boundaries_from_scene
 from spam.projectile import attach
 from spam.neighbours import CellList, pair_vector, wrap
 from spam.threads import threads_for
 from spam.core.scene.schema import Key, SceneError, Table, positive, scene_meta
-from spam.effects import EFFECTS
+from spam.effects import EFFECTS, BodyTerms, Setup, active_effects, check_effects
 
 POTENTIALS = ("kernel", "polynomial", "mn")
+#: the effects a molecular-dynamics scene may list: the particle solver's body forces
+MD_EFFECTS = ("gravity", "damping", "body_force_windows")
 
 SCHEMA = {
     **{k: v for k, v in spam_solver.SCHEMA.items() if k not in ("scene", "resolution", "effects", "material")},
@@ -39,7 +41,7 @@ SCHEMA = {
         "m": Key(float, 4.0, "attractive power m of phi_{m,n} (kind = 'mn'; book 9.3: 4)", check=positive),
         "n": Key(float, 8.0, "repulsive power n > m of phi_{m,n} (book 9.3: 8)", check=positive),
     },
-    "effects": Table({k: EFFECTS[k].schema for k in ("gravity", "damping", "body_force_windows")},
+    "effects": Table({k: EFFECTS[k].schema for k in MD_EFFECTS},
                      "external forces"),
     "fixed": {"positions": Key(list, [], "immobile particles (after the mobile ones) that act through the same "
                                          "potential, e.g. the scatterers of book 1.3: [[x, y], ...]", item=list)},
@@ -109,10 +111,9 @@ class PairRates:
         self.periodic = self.b.periodic
         self.length = np.where(self.periodic, self.b.length, 1.0)
         self.cells = CellList(self.D, self.range, self.b.lower, self.b.upper, self.periodic)
-        eff = scene.effects
-        self.gravity = np.asarray(eff.gravity.g) if "gravity" in eff else None
-        self.tau = eff.damping.tau if "damping" in eff else 0.0
-        self.windows = windows_of(scene) if "body_force_windows" in eff else None
+        # the body-force units of the particle solver (spam/effects/), the same code and parameters
+        self.effects = active_effects(scene, Setup(scene, self.kkind, self.norm, self.h), MD_EFFECTS)
+        self.body = [e.body for e in self.effects]
         self.reference_x = np.zeros(n)  # initial x of each particle, where the windows act
         self.ncomp = 2 * self.D
         self.calls = {"forces": 0}
@@ -134,12 +135,10 @@ class PairRates:
         pair_forces(x, self.mass, nb, count, self.periodic, self.length, self.kind, self.eps, self.sigma,
                     self.kkind, self.norm, self.h, self.pm, self.pn, N - self.fixed, acc, energy, virial)
         self.calls["forces"] += 1
-        if self.gravity is not None:
-            acc += self.gravity
-        if self.windows is not None:
-            acc[:, 0] += self.windows.acceleration(self.reference_x, t)
-        if self.tau:
-            acc -= v / self.tau
+        if self.body:
+            ev = BodyTerms(acc, v, t, N, self.reference_x)
+            for term in self.body:
+                term(ev)
         if self.fixed:  # held in place against the external forces too
             acc[N - self.fixed:] = 0.0
         dy = np.concatenate([v, acc], axis=1)
@@ -159,7 +158,8 @@ class _MDModel:
     """The few model attributes the shared diagnostics read."""
 
     def __init__(self, rates):
-        self.mass, self.boundaries, self.dim, self.gravity = rates.mass, rates.b, rates.D, rates.gravity
+        self.mass, self.boundaries, self.dim = rates.mass, rates.b, rates.D
+        self.gravity = next((e.g for e in rates.effects if e.name == "gravity"), None)
         self.n, self.h = rates.mass.size, rates.range
         self.frozen = rates.fixed
         self.n_mobile = self.n - self.frozen
@@ -182,8 +182,10 @@ def check(scene):
         L = scene.domain.upper[a] - scene.domain.lower[a]
         if k == "periodic" and cutoff > 0.5 * L:
             raise SceneError(f"potential range {cutoff!r} exceeds half the periodic box along {'xyz'[a]} ({L / 2!r})")
-    if "gravity" in scene.effects and len(scene.effects.gravity.g) != dim:
-        raise SceneError(f"key 'effects.gravity.g' = {scene.effects.gravity.g!r}: expected {dim} numbers")
+    check_effects(scene)
+    if "damping" in scene.effects and scene.effects.damping.frame != "lab":
+        raise SceneError(f"key 'effects.damping.frame' = {scene.effects.damping.frame!r}: molecular dynamics has no "
+                         f"stream velocity; allowed: 'lab'")
     for p in scene.fixed.positions:
         if len(p) != dim or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in p):
             raise SceneError(f"key 'fixed.positions' = {scene.fixed.positions!r}: expected [x, ...] lists of {dim} "

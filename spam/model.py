@@ -8,13 +8,14 @@ import numpy as np
 
 from spam import eos
 from spam.boundaries import AXES, Boundaries, Wall
-from spam.effects import needed_fields
-from spam.kernels import KERNELS, kernel as kernel_value, normalisation
+from spam.effects import Setup, active_effects
+from spam.kernels import KERNELS, normalisation
 
 
 @dataclass
 class Model:
-    """Everything the right-hand side needs, as plain values (no scene dicts below this line)."""
+    """Everything the right-hand side needs, as plain values (no scene dicts below this line): the particles'
+    weight function, masses, equation of state and boundaries, and the units of the listed effects."""
 
     dim: int
     kernel: int
@@ -25,45 +26,11 @@ class Model:
     eos_params: np.ndarray
     boundaries: Boundaries
     continuity: bool = False
-    effects: tuple = ()
-    needs: frozenset = frozenset()
-    eta: float = 0.0
-    nu: float = 0.0
-    lambda_: float | None = None
-    kappa: float = 0.0
-    D_T: float = 0.0
-    gravity: np.ndarray | None = None
-    tau: float = 0.0
-    damping_start: float = 0.0
-    core_eps: float = 0.0
-    core_sigma: float = 1.0
-    av_form: str = ""
-    av_linear: float = 0.0
-    av_quadratic: float = 0.0
-    damping_stream: bool = False
-    elastic_eta: float = 0.0  # shear modulus of the elastic deviator (0: no elasticity effect)
-    jaumann: bool = False
-    yield_stress: float = 0.0
-    yield_rule: int = 1
-    tensile_stress: float = 0.0
-    failure_strain: float = 0.0  # plastic strain at which a particle fails (0: no such rule)
-    failure_density: float = 1.0
-    art_epsilon: float = 0.0
-    art_n: float = 4.0
-    art_w: float = 1.0  # w(dp), the weight at the initial spacing
-    surface_c: float = 0.0  # density-gradient surface potential coefficient [book 8.2]
-    curvature_c: float = 0.0  # invariant-curvature potential coefficient [book 5.7]
-    windows: object = None  # spam.core.loads.BodyForceWindows of book 9.4, acting at reference_x
-    reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
-    pressure_difference: bool = False  # the difference form of the pressure force (spam/pair_forms.py)
-    hydrostatic_images: bool = False  # mirror images carry the twin's pressure continued hydrostatically
-    pressure_correction: bool = False  # kernel-gradient correction of the difference form (gradient_correction.py)
-    pressure_conservative: bool = False  # the difference form's work as the force's adjoint (pair_forms.py)
-    viscosity_pair: bool = False  # viscosity as the direct pair sum (spam/pair_forms.py)
+    effects: tuple = ()  # spam.effects units of the listed effects, in spam.effects:EFFECTS order
+    needs: frozenset = frozenset()  # intermediate fields the effects need (spam/effects/base.py)
     skin: float = 0.0  # Verlet skin of the neighbour table, in smoothing lengths (spam/verlet.py)
-    conduction_pair: bool = False  # heat conduction as the direct pair difference
-    shifting: object = None  # spam.shifting.Shifting: the transport velocity against particle noise
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
+    reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     extra: dict = field(default_factory=dict)
 
     @property
@@ -87,6 +54,16 @@ class Model:
         """Heat capacity per unit mass, k = m = 1: T = (gamma - 1) e."""
         return 1.0 / (self.gamma - 1.0)
 
+    def effect(self, name: str):
+        """The unit of listed effect `name`, or None."""
+        return next((e for e in self.effects if e.name == name), None)
+
+    @property
+    def gravity(self) -> np.ndarray | None:
+        """The gravitational acceleration, or None without the gravity effect."""
+        g = self.effect("gravity")
+        return None if g is None else g.g
+
 
 def boundaries_from_scene(scene) -> Boundaries:
     d = scene.domain
@@ -109,90 +86,15 @@ def boundaries_from_scene(scene) -> Boundaries:
     return Boundaries(kinds=kinds, lower=lower, upper=upper, walls=tuple(walls), shear_rate=b.shear_rate)
 
 
-def initial_spacing(scene) -> float:
-    """Nearest-neighbour distance of the scene's initial lattice."""
-    from spam.lattices import TRIANGULAR_SPACING
-
-    ini = scene.initial
-    if ini.spacing:
-        return ini.spacing
-    if ini.lattice == "triangular":
-        return TRIANGULAR_SPACING / np.sqrt(ini.density)
-    return ini.density ** (-1.0 / scene.domain.dimension)
-
-
-def windows_of(scene):
-    """The book 9.4 windows over the domain's x extent (the specimen's original length)."""
-    from spam.core.loads import BodyForceWindows
-
-    w, d = scene.effects.body_force_windows, scene.domain
-    return BodyForceWindows(d.upper[0] - d.lower[0], 0.5 * (d.upper[0] + d.lower[0]), w.peak, w.t_max, w.reading)
-
-
 def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     dim = scene.domain.dimension
-    res, mat, eff = scene.resolution, scene.material, scene.effects
+    res, mat = scene.resolution, scene.material
     kind, params = eos.eos_parameters(mat.eos, dim, B0=mat.B0, rho0=mat.rho0, n=mat.n, m=mat.m,
                                       gamma=mat.gamma, P0=mat.P0)
-    listed = tuple(eff.keys())
-    av = eff.get("artificial_viscosity")
-    shift = eff.get("particle_shifting")
-    convected = () if not (shift and shift.convective_correction) else \
-        ("grad_v", "grad_T", "temperature") if mat.eos == "ideal_gas" else ("grad_v",)
-    pair_forms = tuple(name for name in ("viscosity", "heat_conduction") if name in eff and eff[name].form == "pair")
-    m = Model(
-        dim=dim, kernel=KERNELS[res.kernel], h=res.h, norm=normalisation(KERNELS[res.kernel], dim, res.h),
-        skin=res.skin,
-        mass=np.full(n_particles, mat.mass), eos_kind=kind, eos_params=params,
-        boundaries=boundaries_from_scene(scene), continuity=res.density == "continuity", effects=listed,
-        needs=frozenset(needed_fields(listed, av.form if av else None,
-                                      eff.damping.frame if "damping" in eff else "lab", convected,
-                                      pair_forms)), frozen=frozen,
-        viscosity_pair="viscosity" in pair_forms, conduction_pair="heat_conduction" in pair_forms,
-    )
-    if "pressure" in eff:
-        m.pressure_difference = eff.pressure.form == "difference"
-        m.hydrostatic_images = eff.pressure.images == "hydrostatic"
-        m.pressure_correction = eff.pressure.correction == "kernel"
-        m.pressure_conservative = eff.pressure.energy == "conservative"
-    if "viscosity" in eff:
-        m.eta, m.nu = eff.viscosity.eta, eff.viscosity.nu
-        lam = eff.viscosity.lambda_
-        m.lambda_ = None if lam != lam else lam
-    if "heat_conduction" in eff:
-        m.kappa, m.D_T = eff.heat_conduction.kappa, eff.heat_conduction.D_T
-    if "gravity" in eff:
-        m.gravity = np.asarray(eff.gravity.g, dtype=float)
-    if "damping" in eff:
-        m.tau, m.damping_start, m.damping_stream = eff.damping.tau, eff.damping.start, eff.damping.frame == "stream"
-    if "elasticity" in eff:
-        from spam.core.solids.plasticity import RULES
-
-        m.elastic_eta, m.jaumann = eff.elasticity.shear_modulus, "jaumann" in eff
-        if "plasticity" in eff:
-            m.yield_stress, m.yield_rule = eff.plasticity.yield_stress, RULES[eff.plasticity.rule]
-    if "tensile_failure" in eff:
-        m.tensile_stress = eff.tensile_failure.stress
-        m.failure_strain = eff.tensile_failure.plastic_strain
-        m.failure_density = eff.tensile_failure.density or mat.rho0
-    if "body_force_windows" in eff:
-        m.windows = windows_of(scene)
-    if "surface_tension" in eff:
-        m.surface_c = eff.surface_tension.coefficient
-    if "curvature" in eff:
-        m.curvature_c = eff.curvature.coefficient
-    if "core" in eff:
-        m.core_eps, m.core_sigma = eff.core.epsilon, eff.core.sigma
-    if av:
-        m.av_form, m.av_linear, m.av_quadratic = av.form, av.linear, av.quadratic
-    if shift:
-        from spam.shifting import Shifting
-
-        spacing = initial_spacing(scene)
-        m.shifting = Shifting(shift, m.h, float(kernel_value(m.kernel, m.norm, m.h, spacing)[0]))
-    if "artificial_stress" in eff:
-        art = eff.artificial_stress
-        spacing = art.spacing or initial_spacing(scene)
-        m.art_epsilon, m.art_n = art.epsilon, art.n
-        m.art_w = float(kernel_value(m.kernel, m.norm, m.h, spacing)[0])
-    return m
+    kernel, h = KERNELS[res.kernel], res.h
+    norm = normalisation(kernel, dim, h)
+    effects = active_effects(scene, Setup(scene, kernel, norm, h))
+    return Model(dim=dim, kernel=kernel, h=h, norm=norm, skin=res.skin, mass=np.full(n_particles, mat.mass),
+                 eos_kind=kind, eos_params=params, boundaries=boundaries_from_scene(scene),
+                 continuity=res.density == "continuity", effects=effects,
+                 needs=frozenset().union(*(e.needs for e in effects)), frozen=frozen)

@@ -4,6 +4,11 @@ Points 0..N-1 are real particles, N..M-1 images (ghosts); neighbour tables list 
 pass loops over i in parallel (`prange` over particles, or over chunks of CHUNK consecutive particles) and
 writes only row i, so no two threads touch the same memory and the result does not depend on the thread count.
 Arrays for outputs that no listed effect needs are passed with zero length and their branch is skipped.
+
+The passes take their arrays as separate arguments, not packed in tuples: numba 0.68.1 loses the writes of a
+`prange` loop to an array unpacked from a tuple argument (`acc, e = out` then `e[i] += 1.0` leaves `e`
+unchanged; measured while trying the packed form, and it silently dropped the difference pressure's work).
+`spam/rates.py` gathers the arguments from the effects' ForceTerms and PairForm (spam/effects/base.py).
 """
 
 from __future__ import annotations

@@ -7,8 +7,10 @@
   cannot push on a disordered arrangement;
 * ``pair-viscosity``: viscosity and heat conduction as direct pair differences (spam/pair_forms.py), which damp
   particle-scale noise that the book's nested gradient form cannot see;
-* ``shifting``: the delta+-SPH shifting velocity with its convective corrections (spam/shifting.py);
-  ``shifting-lind`` the Fickian law of Lind et al. 2012 without the anti-clumping term;
+* ``shifting``: the delta+-SPH shifting velocity with its convective corrections (spam/effects/particle_shifting.py);
+  ``shifting-lind`` the Fickian law of Lind et al. 2012 without the anti-clumping term; ``tvf`` the
+  transport velocity of a background pressure p_b = 1 (Adami, Hu and Adams 2013), the mean pressure of the
+  verification flows and of the Rayleigh-Benard gas;
 * ``wendland-c4``: Wendland's C4 weight function instead of Lucy's (smoother pair forces, no pairing instability
   at large neighbour counts; Dehnen and Aly 2012), best with the joint limit's growing h/dx;
 * ``gradient-correction``: the difference pressure with kernel-gradient-corrected pair gradients
@@ -17,13 +19,18 @@
   adjoint, frame-dependent; spam/pair_forms.py);
 * ``hydrostatic-images``: mirror images carry their twin's pressure continued hydrostatically instead of the
   pressure of their image temperature;
+* ``relaxed-start``: a relaxed, disordered start (``initial.lattice = "glass"``, spam/relaxation.py) instead of
+  the lattice, which a fluid under pressure rearranges (book 6.11);
+* ``continuity``: the density integrated by the continuity equation instead of summed [book 3.7];
+  ``delta-sph`` the same with the delta-SPH density diffusion of Antuono et al. 2010
+  (spam/effects/density_diffusion.py);
 * ``recommended``: difference-pressure, pair-viscosity and hydrostatic-images together, the set the verification
   flows single out (README, "A SPAM fluid that converges").
 
 Names join with '+' ("recommended+shifting").
 
-A remedy only sets options of effects the scene already lists (or adds particle shifting): it never adds
-physics the scene does not call for.
+A remedy only sets options of effects the scene already lists, or adds one of the numerical remedy units
+(particle shifting, density diffusion): it never adds physics the scene does not call for.
 """
 
 from __future__ import annotations
@@ -37,8 +44,16 @@ REMEDIES: dict[str, dict] = {
     "pair-viscosity": {"effects.viscosity.form": "pair", "effects.heat_conduction.form": "pair"},
     "shifting": {"effects.particle_shifting": {}},
     "shifting-lind": {"effects.particle_shifting": {}, "effects.particle_shifting.law": "lind"},
+    "tvf": {"effects.particle_shifting": {}, "effects.particle_shifting.law": "tvf",
+            "effects.particle_shifting.background_pressure": 1.0},
     "wendland-c4": {"resolution.kernel": "wendland_c4"},
+    "relaxed-start": {"initial.lattice": "glass"},
+    "continuity": {"resolution.density": "continuity"},
+    "delta-sph": {"resolution.density": "continuity", "effects.density_diffusion": {}},
 }
+
+#: effects a remedy may add to a scene: numerical remedies, not physics
+REMEDY_UNITS = ("particle_shifting", "density_diffusion")
 REMEDIES["recommended"] = {**REMEDIES["difference-pressure"], **REMEDIES["pair-viscosity"],
                            **REMEDIES["hydrostatic-images"]}
 
@@ -59,7 +74,8 @@ def remedy_overrides(name: str, listed_effects) -> list[str]:
     out = []
     for key, value in remedy_settings(name).items():
         section, effect = key.split(".")[:2]
-        if section == "effects" and effect != "particle_shifting" and effect not in listed_effects:
+        if section == "effects" and effect not in REMEDY_UNITS and effect not in listed_effects:
             continue  # the scene does not call for this effect: nothing to change
-        out.append(f"{key}={{}}" if value == {} else f'{key}="{value}"')
+        out.append(f"{key}={{}}" if value == {} else f'{key}="{value}"' if isinstance(value, str) else
+                   f"{key}={value!r}")
     return out

@@ -7,7 +7,7 @@ import numpy as np
 from spam import eos
 from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES
 from spam.diagnostics import diagnostics, energy_budget, health
-from spam.effects import effect_schemas
+from spam.effects import check_effects, effect_schemas
 from spam.core.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
 from spam.kernels import KERNELS
@@ -20,6 +20,9 @@ from spam.projectile import SCHEMA as PROJECTILE, attach
 from spam.rates import Rates
 from spam.core.result import Result, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
+
+#: the random displacement, in lattice spacings, a glass is relaxed from (spam/relaxation.py)
+GLASS_DISORDER = 0.4
 
 _WALL = {
     "open": Key(bool, False, "no images on this side of a mirror axis (a free surface, e.g. an atmosphere's top)"),
@@ -54,7 +57,10 @@ SCHEMA = {
         "P0": Key(float, 1.0, "isothermal pressure at rho0", check=positive),
     },
     "initial": {
-        "lattice": Key(str, "square", "arrangement", choices=("square", "triangular", "random", "file")),
+        "lattice": Key(str, "square", "arrangement: a lattice, random points, a file, or a glass (the square "
+                                      "lattice displaced at random by up to 0.4 of its spacing, then relaxed until "
+                                      "evenly spread; spam/relaxation.py)",
+                       choices=("square", "triangular", "random", "file", "glass")),
         "shape": Key(str, "box", "body shape: the lattice as built, or each column squeezed into the tapered bar "
                                  "of book 9.5 spanning the domain (|y| < y_max(x)), particle masses scaled with the "
                                  "column's width so the density stays uniform", choices=("box", "tapered_bar")),
@@ -79,6 +85,8 @@ SCHEMA = {
         "temperature": Key(list, [], "[T_bottom, T_top]: temperature linear in y instead of a uniform e (ideal gas)",
                            item=float),
         "file": Key(str, "", "npz file with x (and v) for lattice = 'file'"),
+        "relax_iterations": Key(int, 100, "iterations of the relaxation of a glass (spam/relaxation.py)",
+                                check=positive),
         "kick": Key(list, [], "[particle, v_x, v_y(, v_z)]: give one particle this velocity (the seed of the "
                               "tensile-instability test, book 8.3)", item=float),
     },
@@ -130,7 +138,7 @@ def initial_positions(scene, uniform) -> np.ndarray:
     ini, dom = scene.initial, scene.domain
     dim = dom.dimension
     lower = np.asarray(dom.lower, dtype=float)
-    if ini.lattice in ("square", "triangular"):
+    if ini.lattice in ("square", "triangular", "glass"):
         if len(ini.counts) != dim or min(ini.counts, default=0) <= 0:
             raise SceneError(f"key 'initial.counts' = {ini.counts!r}: expected {dim} positive integers")
         if ini.lattice == "triangular" and dim != 2:
@@ -140,9 +148,11 @@ def initial_positions(scene, uniform) -> np.ndarray:
         d = ini.spacing or base
         if ini.origin and len(ini.origin) != dim:
             raise SceneError(f"key 'initial.origin' = {ini.origin!r}: expected {dim} numbers")
-        if ini.lattice == "square":
+        if ini.lattice in ("square", "glass"):
             origin = np.asarray(ini.origin) if ini.origin else lower + 0.5 * d
             x = square(ini.counts, d, origin)
+            if ini.lattice == "glass":  # the disorder the relaxation starts from (spam/relaxation.py)
+                x = x + GLASS_DISORDER * d * (2.0 * uniform(x.shape) - 1.0)
         else:
             origin = np.asarray(ini.origin) if ini.origin else lower + np.array([0.25 * d, 0.25 * d * np.sqrt(3)])
             x = triangular(ini.counts, d, origin)
@@ -216,6 +226,10 @@ def initial_state(scene):
     """(y0, model, rates): packed state (fixed wall particles last), the typed model and its right-hand side."""
     uniform = _random(scene)
     x = initial_positions(scene, uniform)
+    if scene.initial.lattice == "glass":
+        from spam.relaxation import relax
+
+        x = relax(scene, x, scene.initial.relax_iterations)
     n, dim = x.shape
     v = initial_velocities(scene, x, uniform)
     if scene.initial.lattice == "file":
@@ -251,7 +265,7 @@ def initial_state(scene):
 
 def check(scene):
     """Cross-key validation, before any computation."""
-    dom, b, res, eff = scene.domain, scene.boundaries, scene.resolution, scene.effects
+    dom, b, res = scene.domain, scene.boundaries, scene.resolution
     dim = dom.dimension
     for key in ("lower", "upper"):
         if len(getattr(dom, key)) != dim:
@@ -294,25 +308,9 @@ def check(scene):
             if wall.wall_velocity and len(wall.wall_velocity) != dim:
                 raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.wall_velocity' = {wall.wall_velocity!r}: "
                                  f"expected {dim} numbers")
-    if "heat_conduction" in eff:
-        if not gas:
-            raise SceneError(f"effect 'heat_conduction' needs a temperature field; material.eos = "
-                             f"{scene.material.eos!r} provides none (use 'ideal_gas')")
-        hc = eff.heat_conduction
-        if (hc.D_T > 0) == (hc.kappa > 0):
-            raise SceneError(f"key 'effects.heat_conduction': give exactly one of D_T or kappa > 0 "
-                             f"(D_T = {hc.D_T!r}, kappa = {hc.kappa!r})")
-    if "viscosity" in eff:
-        vi = eff.viscosity
-        if (vi.nu > 0) == (vi.eta > 0):
-            raise SceneError(f"key 'effects.viscosity': give exactly one of nu or eta > 0 "
-                             f"(nu = {vi.nu!r}, eta = {vi.eta!r})")
-    if "gravity" in eff and len(eff.gravity.g) != dim:
-        raise SceneError(f"key 'effects.gravity.g' = {eff.gravity.g!r}: expected {dim} numbers")
-    if "core" in eff and eff.core.sigma > res.h:
-        raise SceneError(f"key 'effects.core.sigma' = {eff.core.sigma!r}: must not exceed resolution.h = {res.h!r}")
     if scene.material.eos == "power_difference" and scene.material.n <= scene.material.m:
         raise SceneError(f"key 'material.n' = {scene.material.n!r}: must exceed material.m = {scene.material.m!r}")
+    check_effects(scene)
     t = scene.time
     if (t.steps > 0) == (t.t_end > 0):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
@@ -326,38 +324,10 @@ def check(scene):
                      or ini.kick[0] != int(ini.kick[0])):
         raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "
                          f"components], the index a particle's")
-    for name in ("jaumann", "plasticity"):
-        if name in eff and "elasticity" not in eff:
-            raise SceneError(f"effect '{name}' acts on the elastic stress deviator: list effect 'elasticity' too")
-    if "torque_correction" in eff and (dim != 2 or not ({"viscosity", "elasticity"} & set(eff.keys()))):
-        raise SceneError("effect 'torque_correction' acts on non-central (tensor-stress) pair forces in 2D: it needs "
-                         "domain.dimension = 2 and effect 'viscosity' or 'elasticity'")
-    for name in ("surface_tension", "curvature"):
-        if name in eff and (dim != 2 or any(k in ("mirror", "fixed", "sheared") for k in kinds)):
-            raise SceneError(f"effect '{name}' is two-dimensional and has no image rule: it needs domain.dimension "
-                             f"= 2 and periodic or open boundaries (got {dim}D, boundaries {kinds!r})")
-    if "elasticity" in eff and dim != 2:
-        raise SceneError(f"effect 'elasticity' is two-dimensional (domain.dimension = {dim})")
-    if "tensile_failure" in eff and eff.tensile_failure.plastic_strain > 0 and "plasticity" not in eff:
-        raise SceneError(f"key 'effects.tensile_failure.plastic_strain' = {eff.tensile_failure.plastic_strain!r}: "
-                         "needs effect 'plasticity' (no plastic strain without it)")
-    if "tensile_failure" in eff and "pressure" not in eff:
-        raise SceneError("effect 'tensile_failure' tests the mean stress -P: list effect 'pressure' too")
-    if "artificial_stress" in eff and "pressure" not in eff:
-        raise SceneError("effect 'artificial_stress' corrects the pressure force: list effect 'pressure' too")
-    if "pressure" in eff and eff.pressure.correction != "none" and eff.pressure.form != "difference":
-        raise SceneError(f"key 'effects.pressure.correction' = {eff.pressure.correction!r}: corrects the difference "
-                         f"form; needs effects.pressure.form = 'difference' (got {eff.pressure.form!r})")
-    if "pressure" in eff and eff.pressure.energy == "conservative" and (
-            eff.pressure.form != "difference" or eff.pressure.correction != "none" or "sheared" in kinds):
-        raise SceneError(f"key 'effects.pressure.energy' = 'conservative': the adjoint work of the uncorrected "
-                         f"difference form in the lab frame; needs effects.pressure.form = 'difference', "
-                         f"correction = 'none' and no sheared boundary (got form {eff.pressure.form!r}, correction "
-                         f"{eff.pressure.correction!r}, boundaries {kinds!r})")
-    if "particle_shifting" in eff and ("sheared" in kinds or "open" in kinds):
-        raise SceneError(f"effect 'particle_shifting' pushes particles out through a free surface and is not "
-                         f"defined in a sheared box: it needs periodic, mirror, fixed or reflecting boundaries "
-                         f"(got {kinds!r})")
+    if ini.lattice == "glass" and any(k in ("open", "sheared") for k in kinds):
+        raise SceneError(f"key 'initial.lattice' = 'glass': the relaxation spreads the particles against images or "
+                         f"periodic copies; boundaries {kinds!r} have an open side or a sheared box (allowed: "
+                         f"periodic, mirror, reflecting)")
     if ini.shape == "tapered_bar" and dim != 2:
         raise SceneError(f"key 'initial.shape' = 'tapered_bar': the bar is two-dimensional (domain.dimension = {dim})")
     if ini.velocity in ROLLS and dim != 2:

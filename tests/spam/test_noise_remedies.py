@@ -1,5 +1,5 @@
 """The remedies against particle noise as units: what each conserves, what it removes, what it costs nothing
-when it is not listed (spam/pair_forms.py, spam/shifting.py, spam/remedies.py)."""
+when it is not listed (spam/pair_forms.py, spam/effects/particle_shifting.py, spam/remedies.py)."""
 
 import numpy as np
 import pytest
@@ -80,7 +80,7 @@ def test_hydrostatic_images_continue_the_pressure_through_the_wall():
     scene = FLOWS["rest-state"].scene(12, 3.0, "hydrostatic-images", "dynamic")
     y, model, rates = solver.initial_state(scene)
     f = rates.evaluate(y, 0.0)
-    assert model.hydrostatic_images
+    assert model.effect("pressure").hydrostatic_images
     ghosts = rates.ghosts
     # rebuild the extended pressure as rates does and check one image against the formula
     x = f["x"]
