@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from spam.core.scene.schema import SceneError
+
 AXES = "xyz"
 KINDS = ("periodic", "sheared", "mirror", "fixed", "reflecting", "open")
 VELOCITY_RULES = ("free_slip", "no_slip", "static", "dynamic")
@@ -380,3 +382,51 @@ class Ghosts:
     def temperature_gradient(self, grad_T: np.ndarray) -> np.ndarray:
         g = grad_T[self.twin] * self.sign * self.T_scale[:, None]
         return np.concatenate([grad_T, g])
+
+
+def check_boundaries(scene) -> None:
+    """The box and its boundaries against the rest of the scene, before any computation: the corners, the
+    kernel's reach in a periodic box, the kinds that combine, and each wall's rules."""
+    dom, b, res = scene.domain, scene.boundaries, scene.resolution
+    dim = dom.dimension
+    for key in ("lower", "upper"):
+        if len(getattr(dom, key)) != dim:
+            raise SceneError(f"key 'domain.{key}' = {getattr(dom, key)!r}: expected {dim} numbers")
+    lower, upper = np.asarray(dom.lower), np.asarray(dom.upper)
+    for a in range(dim):
+        if upper[a] <= lower[a]:
+            raise SceneError(f"key 'domain.upper' = {dom.upper!r}: each must exceed domain.lower = {dom.lower!r}")
+        kind = getattr(b, AXES[a])
+        if kind in ("periodic", "sheared") and res.h > 0.5 * (upper[a] - lower[a]):
+            raise SceneError(f"key 'resolution.h' = {res.h!r}: must not exceed half the periodic box along "
+                             f"{AXES[a]}, {float(0.5 * (upper[a] - lower[a]))!r}")
+    for a in range(dim, 3):
+        if getattr(b, AXES[a]) != "open":
+            raise SceneError(f"key 'boundaries.{AXES[a]}' = {getattr(b, AXES[a])!r}: the scene has {dim} dimensions")
+    kinds = [getattr(b, AXES[a]) for a in range(dim)]
+    if "sheared" in kinds and (dim < 2 or kinds[1] != "sheared" or kinds[0] != "periodic"
+                               or kinds.count("sheared") != 1):
+        raise SceneError("key 'boundaries.y' = 'sheared': a sheared-periodic box needs x = 'periodic' and "
+                         "y = 'sheared' (shear flow along x, gradient along y)")
+    if "sheared" in kinds and ("mirror" in kinds or "fixed" in kinds):
+        raise SceneError("boundaries: sheared-periodic and mirror or fixed boundaries cannot be combined")
+    if "fixed" in kinds and scene.initial.lattice != "square":
+        raise SceneError(f"key 'initial.lattice' = {scene.initial.lattice!r}: fixed wall particles continue a "
+                         f"'square' lattice (boundaries {kinds!r})")
+    if b.shear_rate and "sheared" not in kinds:
+        raise SceneError(f"key 'boundaries.shear_rate' = {b.shear_rate!r}: needs boundaries.y = 'sheared'")
+    gas = scene.material.eos == "ideal_gas"
+    for a in range(dim):
+        for side in ("lower", "upper"):
+            wall = getattr(b, f"{AXES[a]}_{side}")
+            if wall.temperature != "insulated" and not gas:
+                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.temperature' = {wall.temperature!r}: needs a "
+                                 f"temperature, which material.eos = {scene.material.eos!r} does not provide")
+            if kinds[a] == "fixed" and (wall.temperature != "static" and gas or wall.velocity not in
+                                        ("static", "no_slip")):
+                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}': fixed wall particles hold the wall's values, "
+                                 f"so they need velocity = 'static' or 'no_slip' (got {wall.velocity!r}) and, for "
+                                 f"an ideal gas, temperature = 'static' with T (got {wall.temperature!r})")
+            if wall.wall_velocity and len(wall.wall_velocity) != dim:
+                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.wall_velocity' = {wall.wall_velocity!r}: "
+                                 f"expected {dim} numbers")

@@ -198,7 +198,7 @@ def check(scene):
 
 def initial_state(scene):
     """Mobile particles as the scene's initial table places them, then the fixed ones at rest."""
-    uniform = spam_solver._random(scene)
+    uniform = spam_solver.random_source(scene)
     x = spam_solver.initial_positions(scene, uniform)
     v = spam_solver.initial_velocities(scene, x, uniform)
     fixed = np.asarray(scene.fixed.positions, dtype=float).reshape(-1, x.shape[1])

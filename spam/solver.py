@@ -1,28 +1,28 @@
-"""The SPAM solver: scene -> initial state -> time loop -> result [book 4.3 program structure]."""
+"""The SPAM solver: scene -> initial state -> time loop -> result [book 4.3 program structure].
+
+This module holds the scene schema, the cross-key checks (the box's and walls' in spam/boundaries.py, each
+effect's in its unit in spam/effects/, the initial state's in spam/setup.py), the run and its table; the
+initial state is built by spam/setup.py."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from spam import eos
-from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES
-from spam.diagnostics import diagnostics, energy_budget, health
-from spam.effects import check_effects, effect_schemas
-from spam.core.initial_fields import ROLLS, linear_temperature, roll_velocity
-from spam.integrators import INTEGRATORS
-from spam.kernels import KERNELS
-from spam.lattices import TRIANGULAR_SPACING, square, triangular
-from spam import lyapunov
-from spam.limits import check_limits, particle_count
-from spam.model import model_from_scene
-from spam.portable_random import PortableRandom
-from spam.projectile import SCHEMA as PROJECTILE, attach
-from spam.rates import Rates
+from spam import eos, lyapunov
+from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES, check_boundaries
+from spam.core.initial_fields import ROLLS
 from spam.core.result import Result, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
+from spam.diagnostics import diagnostics, energy_budget, health
+from spam.effects import check_effects, effect_schemas
+from spam.integrators import INTEGRATORS
+from spam.kernels import KERNELS
+from spam.limits import check_limits
+from spam.projectile import SCHEMA as PROJECTILE
+from spam.setup import check_initial, initial_positions, initial_state, initial_velocities, random_source
 
-#: the random displacement, in lattice spacings, a glass is relaxed from (spam/relaxation.py)
-GLASS_DISORDER = 0.4
+__all__ = ["SCHEMA", "check", "initial_positions", "initial_state", "initial_velocities", "random_source", "run",
+           "steps_of", "table"]
 
 _WALL = {
     "open": Key(bool, False, "no images on this side of a mirror axis (a free surface, e.g. an atmosphere's top)"),
@@ -123,191 +123,12 @@ SCHEMA = {
 }
 
 
-# ---- initial state ------------------------------------------------------------------------------------
-
-def _random(scene):
-    ini = scene.initial
-    if ini.rng == "book":
-        gen = PortableRandom()
-        return lambda shape: gen.uniform(int(np.prod(shape))).reshape(shape)
-    rng = np.random.default_rng(ini.seed)
-    return lambda shape: rng.random(shape)
-
-
-def initial_positions(scene, uniform) -> np.ndarray:
-    ini, dom = scene.initial, scene.domain
-    dim = dom.dimension
-    lower = np.asarray(dom.lower, dtype=float)
-    if ini.lattice in ("square", "triangular", "glass"):
-        if len(ini.counts) != dim or min(ini.counts, default=0) <= 0:
-            raise SceneError(f"key 'initial.counts' = {ini.counts!r}: expected {dim} positive integers")
-        if ini.lattice == "triangular" and dim != 2:
-            raise SceneError(f"key 'initial.lattice' = 'triangular': only in 2 dimensions (domain.dimension = {dim})")
-        base = TRIANGULAR_SPACING / np.sqrt(ini.density) if ini.lattice == "triangular" else \
-            ini.density ** (-1.0 / dim)
-        d = ini.spacing or base
-        if ini.origin and len(ini.origin) != dim:
-            raise SceneError(f"key 'initial.origin' = {ini.origin!r}: expected {dim} numbers")
-        if ini.lattice in ("square", "glass"):
-            origin = np.asarray(ini.origin) if ini.origin else lower + 0.5 * d
-            x = square(ini.counts, d, origin)
-            if ini.lattice == "glass":  # the disorder the relaxation starts from (spam/relaxation.py)
-                x = x + GLASS_DISORDER * d * (2.0 * uniform(x.shape) - 1.0)
-        else:
-            origin = np.asarray(ini.origin) if ini.origin else lower + np.array([0.25 * d, 0.25 * d * np.sqrt(3)])
-            x = triangular(ini.counts, d, origin)
-    elif ini.lattice == "random":
-        if ini.N <= 0:
-            raise SceneError(f"key 'initial.N' = {ini.N!r}: expected a positive number of random points")
-        lo = np.asarray(ini.region_lower or dom.lower, dtype=float)
-        hi = np.asarray(ini.region_upper or dom.upper, dtype=float)
-        x = lo + (hi - lo) * uniform((ini.N, dim))
-    else:
-        try:
-            data = np.load(ini.file)
-            x = np.asarray(data["x"], dtype=float)
-        except (OSError, KeyError) as exc:
-            raise SceneError(f"key 'initial.file' = {ini.file!r}: cannot read x from it ({exc})") from None
-    if ini.displacement:
-        x = x + ini.displacement * (2.0 * uniform(x.shape) - 1.0)
-    if ini.shape == "tapered_bar":
-        from spam.core.loads import taper
-
-        x = taper(x, lower, np.asarray(dom.upper, dtype=float))
-    return x
-
-
-def initial_velocities(scene, x, uniform) -> np.ndarray:
-    """Zero, uniform random in +-amplitude (drift removed), or a roll pattern at the particle positions."""
-    ini = scene.initial
-    n, dim = x.shape
-    v = np.zeros((n, dim))
-    if ini.velocity == "random":
-        v = ini.velocity_amplitude * (2.0 * uniform((n, dim)) - 1.0)
-        if ini.remove_drift and n > 1:
-            v -= v.mean(axis=0)
-    elif ini.velocity in ROLLS:
-        dom = scene.domain
-        v[:, 0], v[:, 1] = roll_velocity(x[:, 0], x[:, 1], dom.lower, dom.upper, ini.velocity,
-                                         ini.velocity_amplitude, periodic=scene.boundaries.x == "periodic")
-    if ini.kick:
-        v[int(ini.kick[0])] = ini.kick[1:]
-    if ini.kinetic_energy:
-        ke = 0.5 * scene.material.mass * (v * v).sum()
-        if ke == 0:
-            raise SceneError("key 'initial.kinetic_energy' needs non-zero initial velocities (initial.velocity)")
-        v *= np.sqrt(ini.kinetic_energy / ke)
-    return v
-
-
-def fixed_wall_particles(scene, x):
-    """Layers of wall particles beyond each 'fixed' wall, continuing the square lattice 2 h deep, with the wall's
-    velocity U and temperature T [book 5.10, Fig. 5.11: "fixed particles" carrying the boundary values].
-    Returns (positions, velocities, temperatures); axes are extended in order, so corners fill too."""
-    b, dim = scene.boundaries, scene.domain.dimension
-    d = scene.initial.spacing or scene.initial.density ** (-1.0 / dim)
-    layers = int(np.ceil(2.0 * scene.resolution.h / d - 1e-9))
-    pos, vel, temp = np.zeros((0, dim)), np.zeros((0, dim)), np.zeros(0)
-    for a in range(dim):
-        if getattr(b, AXES[a]) != "fixed":
-            continue
-        cloud = np.concatenate([x, pos])
-        for side, edge, step in (("lower", cloud[:, a].min(), -d), ("upper", cloud[:, a].max(), d)):
-            wall = getattr(b, f"{AXES[a]}_{side}")
-            row = cloud[np.isclose(cloud[:, a], edge)]
-            new = np.concatenate([row + (k + 1) * step * np.eye(dim)[a] for k in range(layers)])
-            U = np.asarray(wall.wall_velocity or [0.0] * dim, dtype=float)
-            pos, vel = np.concatenate([pos, new]), np.concatenate([vel, np.tile(U, (new.shape[0], 1))])
-            temp = np.concatenate([temp, np.full(new.shape[0], wall.T)])
-    return pos, vel, temp
-
-
-def initial_state(scene):
-    """(y0, model, rates): packed state (fixed wall particles last), the typed model and its right-hand side."""
-    uniform = _random(scene)
-    x = initial_positions(scene, uniform)
-    if scene.initial.lattice == "glass":
-        from spam.relaxation import relax
-
-        x = relax(scene, x, scene.initial.relax_iterations)
-    n, dim = x.shape
-    v = initial_velocities(scene, x, uniform)
-    if scene.initial.lattice == "file":
-        data = np.load(scene.initial.file)
-        if "v" in data:
-            v = np.asarray(data["v"], dtype=float)
-    xw, vw, Tw = fixed_wall_particles(scene, x)
-    model = model_from_scene(scene, n + xw.shape[0], frozen=xw.shape[0])
-    model.reference_x = np.concatenate([x, xw])[:, 0].copy()
-    if scene.initial.shape == "tapered_bar":  # a squeezed lattice cell keeps the area (and mass) of its column
-        from spam.core.loads import taper_factor
-
-        dom = scene.domain
-        model.mass[:n] *= taper_factor(x[:, 0], np.asarray(dom.lower), np.asarray(dom.upper))
-    rates = Rates(model)
-    y = np.zeros((model.n, rates.ncomp))
-    y[:, :dim], y[:, dim:2 * dim] = np.concatenate([x, xw]), np.concatenate([v, vw])
-    if rates.col_e >= 0:
-        ini, dom = scene.initial, scene.domain
-        if ini.temperature:
-            T = linear_temperature(x[:, 1], dom.lower[1], dom.upper[1], *ini.temperature)
-            y[:n, rates.col_e] = T * model.cv
-        else:
-            y[:n, rates.col_e] = ini.e
-        y[n:, rates.col_e] = Tw * model.cv
-    if rates.col_rho >= 0:  # continuity density starts from the summed density, or stress-free
-        y[:, rates.col_rho] = scene.material.rho0 if scene.resolution.continuity_start == "rho0" else \
-            rates.evaluate(y, 0.0, summed_density=True)["rho"]
-    return attach(scene, y, model, rates, model.mass)
-
-
 # ---- cross-key checks -------------------------------------------------------------------------------
 
 def check(scene):
-    """Cross-key validation, before any computation."""
-    dom, b, res = scene.domain, scene.boundaries, scene.resolution
-    dim = dom.dimension
-    for key in ("lower", "upper"):
-        if len(getattr(dom, key)) != dim:
-            raise SceneError(f"key 'domain.{key}' = {getattr(dom, key)!r}: expected {dim} numbers")
-    lower, upper = np.asarray(dom.lower), np.asarray(dom.upper)
-    for a in range(dim):
-        if upper[a] <= lower[a]:
-            raise SceneError(f"key 'domain.upper' = {dom.upper!r}: each must exceed domain.lower = {dom.lower!r}")
-        kind = getattr(b, AXES[a])
-        if kind in ("periodic", "sheared") and res.h > 0.5 * (upper[a] - lower[a]):
-            raise SceneError(f"key 'resolution.h' = {res.h!r}: must not exceed half the periodic box along "
-                             f"{AXES[a]}, {float(0.5 * (upper[a] - lower[a]))!r}")
-    for a in range(dim, 3):
-        if getattr(b, AXES[a]) != "open":
-            raise SceneError(f"key 'boundaries.{AXES[a]}' = {getattr(b, AXES[a])!r}: the scene has {dim} dimensions")
-    kinds = [getattr(b, AXES[a]) for a in range(dim)]
-    if "sheared" in kinds and (dim < 2 or kinds[1] != "sheared" or kinds[0] != "periodic"
-                               or kinds.count("sheared") != 1):
-        raise SceneError("key 'boundaries.y' = 'sheared': a sheared-periodic box needs x = 'periodic' and "
-                         "y = 'sheared' (shear flow along x, gradient along y)")
-    if "sheared" in kinds and ("mirror" in kinds or "fixed" in kinds):
-        raise SceneError("boundaries: sheared-periodic and mirror or fixed boundaries cannot be combined")
-    if "fixed" in kinds and scene.initial.lattice != "square":
-        raise SceneError(f"key 'initial.lattice' = {scene.initial.lattice!r}: fixed wall particles continue a "
-                         f"'square' lattice (boundaries {kinds!r})")
-    if b.shear_rate and "sheared" not in kinds:
-        raise SceneError(f"key 'boundaries.shear_rate' = {b.shear_rate!r}: needs boundaries.y = 'sheared'")
-    gas = scene.material.eos == "ideal_gas"
-    for a in range(dim):
-        for side in ("lower", "upper"):
-            wall = getattr(b, f"{AXES[a]}_{side}")
-            if wall.temperature != "insulated" and not gas:
-                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.temperature' = {wall.temperature!r}: needs a "
-                                 f"temperature, which material.eos = {scene.material.eos!r} does not provide")
-            if kinds[a] == "fixed" and (wall.temperature != "static" and gas or wall.velocity not in
-                                        ("static", "no_slip")):
-                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}': fixed wall particles hold the wall's values, "
-                                 f"so they need velocity = 'static' or 'no_slip' (got {wall.velocity!r}) and, for "
-                                 f"an ideal gas, temperature = 'static' with T (got {wall.temperature!r})")
-            if wall.wall_velocity and len(wall.wall_velocity) != dim:
-                raise SceneError(f"key 'boundaries.{AXES[a]}_{side}.wall_velocity' = {wall.wall_velocity!r}: "
-                                 f"expected {dim} numbers")
+    """Cross-key validation, before any computation: the box and its walls, the material, each listed effect,
+    the time and its limits, the initial state."""
+    check_boundaries(scene)
     if scene.material.eos == "power_difference" and scene.material.n <= scene.material.m:
         raise SceneError(f"key 'material.n' = {scene.material.n!r}: must exceed material.m = {scene.material.m!r}")
     check_effects(scene)
@@ -316,37 +137,7 @@ def check(scene):
         raise SceneError(f"key 'time.steps' = {t.steps!r}, 'time.t_end' = {t.t_end!r}: give exactly one, > 0")
     lyapunov.check(scene, steps_of(scene))
     check_limits(scene, steps_of(scene))  # memory, time step and length, before any particle is placed
-    ini = scene.initial
-    if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
-        raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
-                         f"gas in 2 or 3 dimensions")
-    if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < particle_count(scene)
-                     or ini.kick[0] != int(ini.kick[0])):
-        raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "
-                         f"components], the index a particle's")
-    if ini.lattice == "glass" and any(k in ("open", "sheared") for k in kinds):
-        raise SceneError(f"key 'initial.lattice' = 'glass': the relaxation spreads the particles against images or "
-                         f"periodic copies; boundaries {kinds!r} have an open side or a sheared box (allowed: "
-                         f"periodic, mirror, reflecting)")
-    if ini.shape == "tapered_bar" and dim != 2:
-        raise SceneError(f"key 'initial.shape' = 'tapered_bar': the bar is two-dimensional (domain.dimension = {dim})")
-    if ini.velocity in ROLLS and dim != 2:
-        raise SceneError(f"key 'initial.velocity' = {ini.velocity!r}: roll patterns are two-dimensional")
-    # the particles themselves: inside the domain wherever the boundary is not open
-    x = initial_positions(scene, _random(scene))
-    if x.shape[1] != dim:
-        raise SceneError(f"key 'initial.file' = {scene.initial.file!r}: positions have {x.shape[1]} "
-                         f"coordinates, the domain {dim}")
-    for a in range(dim):
-        if kinds[a] == "open":
-            continue
-        lo_open = getattr(b, f"{AXES[a]}_lower").open and kinds[a] == "mirror"
-        hi_open = getattr(b, f"{AXES[a]}_upper").open and kinds[a] == "mirror"
-        outside = ((x[:, a] < lower[a]) & ~lo_open) | ((x[:, a] > upper[a]) & ~hi_open)
-        if outside.any():
-            i = int(np.flatnonzero(outside)[0])
-            raise SceneError(f"initial state: particle {i} at {AXES[a]} = {float(x[i, a])!r} lies outside the domain "
-                             f"[{float(lower[a])!r}, {float(upper[a])!r}] (check initial.counts, spacing, origin)")
+    check_initial(scene)
 
 
 # ---- the run ------------------------------------------------------------------------------------
