@@ -29,27 +29,6 @@ from spam.neighbours import pair_vector
 
 
 @numba.njit(cache=True, parallel=True)
-def renormalised_gradient(x, mass, rho, L, nb, count, kind, norm, h, periodic, length, grad):
-    """grad_i = L_i sum_j V_j (rho_j - rho_i) grad_i w_ij for the first len(grad) points: exact for a linear rho."""
-    n, dim = grad.shape
-    for i in numba.prange(n):
-        dx = np.empty(dim)
-        g = np.zeros(dim)
-        for k in range(count[i]):
-            j = nb[i, k]
-            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
-            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-            f = mass[j] / rho[j] * (rho[j] - rho[i]) * dw_r
-            for a in range(dim):
-                g[a] += f * dx[a]
-        for a in range(dim):
-            s = 0.0
-            for b in range(dim):
-                s += L[i, a, b] * g[b]
-            grad[i, a] = s
-
-
-@numba.njit(cache=True, parallel=True)
 def density_diffusion(x, mass, rho, sound, grad, nb, count, kind, norm, h, periodic, length, delta, rho_dot):
     """rho_dot_i += delta h sum_j V_j c_ij psi_ij . grad_i w_ij (module docstring; grad has zero rows: g = 0).
     With dx = x_i - x_j and grad_i w_ij = (w'/r) dx, psi_ij . grad_i w_ij = -2 [(rho_j - rho_i) + (g_i + g_j) . dx
@@ -98,12 +77,21 @@ class DensityDiffusion(Effect):
         rates, N, D = ev.rates, ev.N, ev.D
         grad = EMPTY2
         if self.renormalised:  # the renormalised density gradient of particles, carried to the images
-            first, L = rates.field("first_moments", (N, D, D)), rates.field("correction", (N, D, D))
-            kernel_moments(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *ev.geometry, EMPTY2, first)
-            correction_matrices(first, L)
-            grad = rates.field("density_gradient", (N, D))
-            renormalised_gradient(ev.X, ev.mass, ev.rho_all, L, ev.nb, ev.count, *ev.geometry, grad)
-            grad = np.ascontiguousarray(ev.extend("scalar_gradient", grad))
+            grad = np.ascontiguousarray(ev.extend("scalar_gradient", self.renormalised_gradient(ev)))
         density_diffusion(ev.X, ev.mass, ev.rho_all, ev.sound, grad, ev.nb, ev.count, *ev.geometry, self.delta,
                           ev.rho_dot)
         rates.calls["density_diffusion"] += 1
+
+    @staticmethod
+    def renormalised_gradient(ev):
+        """g_i = L_i sum_j V_j (rho_j - rho_i) grad_i w_ij = L_i (G_i - rho_i Z_i), from the arrangement's moments
+        (spam/gradient_correction.py): Z_i = sum_j V_j grad_i w_ij, M_i and L_i = M_i^-1, and G_i = sum_j m_j
+        grad_i w_ij (the moments' zeroth sum with unit volumes' density, V_j -> m_j)."""
+        rates, N, D = ev.rates, ev.N, ev.D
+        zeroth, first = rates.field("zeroth_moments", (N, D)), rates.field("first_moments", (N, D, D))
+        kernel_moments(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *ev.geometry, zeroth, first)
+        L = rates.field("correction", (N, D, D))
+        correction_matrices(first, L)
+        G = np.empty((N, D))
+        kernel_moments(ev.X, ev.mass, np.ones(ev.rho_all.size), ev.nb, ev.count, *ev.geometry, G, np.empty((N, D, D)))
+        return np.einsum("iab,ib->ia", L, G - ev.rho[:, None] * zeroth)
