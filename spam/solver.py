@@ -11,7 +11,7 @@ import numpy as np
 from spam import eos, lyapunov
 from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES, check_boundaries
 from spam.core.initial_fields import ROLLS
-from spam.core.result import Result, run_steps
+from spam.core.result import Result, Schedule, Stepper, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
 from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import check_effects, effect_schemas
@@ -215,11 +215,11 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         mesh = meshio.Mesh(points, [("vertex", np.arange(model.n).reshape(-1, 1))], point_data=data)
         result.snapshot(n, st["time"], mesh=mesh, arrays={"x": f["x"], "v": f["v"], "y": st["y"]}, tag=tag)
 
-    run_steps(result, n_steps, advance, observe, lambda: health(clock["fields"]), state, save,
-              observe_every=scene.output.every, snapshot_every=scene.output.snapshots,
-              clock=lambda: clock["t"], progress=progress, label=scene.name, checkpoint=checkpoint,
-              checkpoint_every=scene.output.checkpoint_every,
-              checkpoint_seconds=60.0 * scene.output.checkpoint_minutes, first_step=first)
+    out = scene.output
+    run_steps(result, Stepper(advance, observe, lambda: health(clock["fields"]), state, save,
+                              clock=lambda: clock["t"], checkpoint=checkpoint),
+              Schedule(n_steps, out.every, out.snapshots, out.checkpoint_every, 60.0 * out.checkpoint_minutes,
+                       first_step=first, progress=progress, label=scene.name))
     result.final = {k: v[-1] for k, v in result.series.items()}
     if twin is not None:
         result.final["lyapunov"] = twin.summary()

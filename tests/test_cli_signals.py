@@ -9,7 +9,7 @@ import subprocess
 import sys
 import time
 
-from spam.core.result import Result, read_result, run_steps
+from spam.core.result import Result, Schedule, Stepper, read_result, run_steps
 from tests.conftest import ROOT, SCENES
 
 LONG_MD = [str(SCENES / "book-1.9-molecular-dynamics.toml"), "--set", "time.t_end=100000", "--set", "output.every=50",
@@ -59,6 +59,6 @@ def test_the_series_is_flushed_while_running(tmp_path):
         clock["step"] += 1
         on_disk.append(len(json.loads((tmp_path / "result.json").read_text())["series"].get("time", [])))
 
-    run_steps(result, 5, advance, lambda: {"time": float(clock["step"])}, lambda: None, lambda: {},
-              lambda *a: None, progress=False, flush_seconds=0.0)
+    run_steps(result, Stepper(advance, lambda: {"time": float(clock["step"])}, lambda: None, lambda: {},
+                              lambda *a: None), Schedule(5, progress=False, flush_seconds=0.0))
     assert on_disk == [1, 2, 3, 4, 5]  # each observation on disk before the next step

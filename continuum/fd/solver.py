@@ -14,7 +14,7 @@ from continuum.fd.model import BUDGET, C_P, C_V, Model
 from continuum.fd.rk4 import rk4_step
 from continuum.fd.steady import SteadyStateDetector
 from spam.core.guards import require_memory
-from spam.core.result import Result, run_steps
+from spam.core.result import Result, Schedule, Stepper, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 
 _WALL = {
@@ -212,10 +212,11 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     def save(step, tag, st):
         _snapshot(result, model, st["y"], st["t"], step, tag)
 
-    run_steps(result, n_steps, advance, observe, health, lambda: {"y": clock["y"].copy(), "t": clock["t"]},
-              save, observe_every=observe_every, snapshot_every=snapshot_every, clock=lambda: clock["t"],
-              progress=progress, label=f"fd {scene.name}",
-              stop=lambda: "steady" if detector.reached_at is not None and tm.stop_at_steady else None)
+    stepper = Stepper(advance, observe, health, lambda: {"y": clock["y"].copy(), "t": clock["t"]}, save,
+                      clock=lambda: clock["t"],
+                      stop=lambda: "steady" if detector.reached_at is not None and tm.stop_at_steady else None)
+    run_steps(result, stepper, Schedule(n_steps, observe_every, snapshot_every, progress=progress,
+                                        label=f"fd {scene.name}"))
     result.final = _final(result, nums, detector, clock, model, dt)
     result.state = clock["y"]
     result.model = model

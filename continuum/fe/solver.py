@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spam.core.result import Result, run_steps
+from spam.core.result import Result, Schedule, Stepper, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 from spam.core.solids.plasticity import RULES
 from continuum.fe import forces
@@ -255,9 +255,8 @@ def run(scene, out_dir=None, progress=True) -> Result:
     def advance():
         body.advance_to(next(targets))
 
-    run_steps(result, n_steps, advance, observe, body.health, lambda: state_arrays(body), save,
-              observe_every=1, snapshot_every=snapshot_every, clock=lambda: body.time,
-              progress=progress, label=scene.name)
+    stepper = Stepper(advance, observe, body.health, lambda: state_arrays(body), save, clock=lambda: body.time)
+    run_steps(result, stepper, Schedule(n_steps, 1, snapshot_every, progress=progress, label=scene.name))
     result.final = {k: v[-1] for k, v in result.series.items() if k != "step"}
     scale = max(np.max(np.abs(result.array("external_work"))), body.energy0, 1e-300)
     result.final["energy_error_relative"] = float(np.max(np.abs(result.array("energy_error"))) / scale)
