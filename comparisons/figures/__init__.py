@@ -16,6 +16,8 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig3.7": ("comparisons.figures.particles:figure_3_7", "adiabatic atmosphere density profiles, SPAM = MD (book 3.14)"),
     "fig3.8": ("comparisons.figures.particles:figure_3_8", "isothermal atmosphere density profile (book 3.15)"),
     "fig5.9": ("comparisons.figures.particles:figure_5_9", "shear stress and energy of the sheared Lucy fluid (book 5.9)"),
+    "fig7.2": ("comparisons.figures.relaxation:figure_7_2",
+               "embedded-atom column relaxed under gravity against the force-balance profile (book 7.6)"),
     "fig7.6": ("comparisons.figures.expansion:figure_7_6", "free expansion of a Lucy-fluid block, plain SPAM and XSPH (book 7.8, 8.4)"),
     "fig8.3": ("comparisons.figures.particles:figure_8_3", "tensile instability of a stretched lattice and its remedies (book 8.3)"),
     "fig9.1": ("comparisons.figures.fe:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
