@@ -85,7 +85,23 @@ def _lyapunov(quick: bool):
                    else "regular", r, f"lambda_1 = {ly['exponent']:.3g} +- {ly['standard_error']:.2g}")
 
 
-GROUPS = (_lattices, _tensile, _expansion, _lyapunov)
+def _drift(quick: bool):
+    """The long-run energy drift of a periodic ideal gas, RK4 against the kick-drift-kick leapfrog: 10^6 steps,
+    2000 in the quick form."""
+    from spam import solver
+
+    steps = 2_000 if quick else 1_000_000
+    for integrator in ("rk4", "leapfrog"):
+        r = solver.run(load_scene("stability-ideal-gas-drift", {"time.steps": steps, "output.every": steps // 10,
+                                                                "time.integrator": integrator}), progress=not quick)
+        energy = np.asarray(r.series["total_energy"])
+        per_step = (energy[-1] - energy[0]) / abs(energy[0]) / steps
+        yield _row(f"energy drift, ideal gas, {integrator}", "4.3", "energy conserved",
+                   "stable" if abs(energy[-1] / energy[0] - 1.0) < 1e-2 else "drifts", r,
+                   f"relative energy drift per step {per_step:.3g} over {steps} steps")
+
+
+GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift)
 
 
 def stability_table(quick: bool, out: Path) -> list[dict]:
