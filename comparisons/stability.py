@@ -101,7 +101,21 @@ def _drift(quick: bool):
                    f"relative energy drift per step {per_step:.3g} over {steps} steps")
 
 
-GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift)
+def _md_penetration(quick: bool):
+    """Standard MD penetration of book 9.11 at the fastest ball speed, 8: the plate shatters, and the total energy
+    (plate, ball and contact) must still be kept by RK4 at the book's dt = 0.0025."""
+    from spam import md
+
+    t_end = 3.0 if quick else 6.0  # contact at t = 0.04; 6 = four plate thicknesses at speed 8
+    r = md.run(load_scene("book-9.11-md-penetration", {"projectile.velocity": [0.0, -8.0], "time.t_end": t_end,
+                                                       "output.snapshots": 0}), progress=not quick)
+    energy = np.asarray(r.series["total_energy"])
+    error = float(np.abs(energy - energy[0]).max() / abs(energy[0]))
+    yield _row("MD penetration, ball speed 8", "9.11", "perforation with debris", "stable" if error < 1e-3 else
+               "energy not kept", r, f"ball at y = {r.series['ball_y'][-1]:.3g} (plate at |y| < 5.5)")
+
+
+GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift, _md_penetration)
 
 
 def stability_table(quick: bool, out: Path) -> list[dict]:

@@ -26,3 +26,12 @@ def test_the_long_run_drift_rows_measure_the_integrators(tmp_path, monkeypatch):
     assert rk4["energy error"] < 1e-7 and rk4["ours"] == "stable"
     assert 1e-6 < leapfrog["energy error"] < 1e-3
     assert "per step" in leapfrog["measure"]
+
+
+def test_the_fastest_md_penetration_keeps_its_energy(tmp_path, monkeypatch):
+    """Book 9.11 at ball speed 8 (quick: to t = 3, the ball inside the shattering plate): RK4 at the book's
+    dt = 0.0025 keeps the total energy of plate, ball and contact to 3.0e-6 (measured) and the momentum to
+    round-off."""
+    monkeypatch.setattr(stability, "GROUPS", (stability._md_penetration,))
+    (row,) = stability.stability_table(quick=True, out=tmp_path)
+    assert row["ours"] == "stable" and row["energy error"] < 1e-4 and row["momentum error"] < 1e-12
