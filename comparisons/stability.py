@@ -115,7 +115,26 @@ def _md_penetration(quick: bool):
                "energy not kept", r, f"ball at y = {r.series['ball_y'][-1]:.3g} (plate at |y| < 5.5)")
 
 
-GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift, _md_penetration)
+def _fe_penetration(quick: bool):
+    """The finite elements of book 9.10 at ball speeds 1 and 2, beyond the book's 0.25 and 0.5: no element may
+    tangle (the solver stops on an inverted element), and the energy, erosion included, must be accounted for."""
+    from continuum.fe import solver as fe
+
+    resolution = {"resolution.nx": 60, "resolution.ny": 6, "output.observations": 100} if quick else {}
+    for speed in (1.0, 2.0):
+        r = fe.run(load_scene("book-9.10-fe-penetration", {**resolution, "projectile.velocity": [0.0, -speed],
+                                                          "time.t_end": 48.0 / speed, "output.render": False,
+                                                          "output.snapshots": 0}), progress=not quick)
+        f = r.final
+        error = f["energy_error_relative"]
+        yield {"case": f"FE penetration, ball speed {speed:g}", "book": "9.10", "book verdict": "(speeds 0.25, 0.5)",
+               "ours": "stable" if error < 0.05 else "energy not accounted", "t reached / asked":
+               f"{r.series['time'][-1]:.4g} / {48.0 / speed:.4g}", "energy error": error,
+               "momentum error": "not tracked", "dt": r.resolution["dt_initial"], "wall s": round(r.wall_seconds, 1),
+               "measure": f"eroded mass {f['eroded_mass']:.3g}, ball speed {abs(f['ball_vy']):.3g} at the end"}
+
+
+GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift, _md_penetration, _fe_penetration)
 
 
 def stability_table(quick: bool, out: Path) -> list[dict]:

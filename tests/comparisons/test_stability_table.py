@@ -35,3 +35,13 @@ def test_the_fastest_md_penetration_keeps_its_energy(tmp_path, monkeypatch):
     monkeypatch.setattr(stability, "GROUPS", (stability._md_penetration,))
     (row,) = stability.stability_table(quick=True, out=tmp_path)
     assert row["ours"] == "stable" and row["energy error"] < 1e-4 and row["momentum error"] < 1e-12
+
+
+def test_fast_balls_tangle_no_finite_element(tmp_path, monkeypatch):
+    """Book 9.10's plate (quick: dx = 2) hit at speeds 1 and 2, beyond the book's: both runs reach their end with
+    no inverted element, the energy (erosion included) accounted for to 0.8 % and 0.36 % (measured)."""
+    monkeypatch.setattr(stability, "GROUPS", (stability._fe_penetration,))
+    rows = stability.stability_table(quick=True, out=tmp_path)
+    assert [r["ours"] for r in rows] == ["stable", "stable"]
+    assert all(r["energy error"] < 0.02 for r in rows)
+    assert all(r["t reached / asked"].split(" / ")[0] == r["t reached / asked"].split(" / ")[1] for r in rows)
