@@ -187,16 +187,13 @@ def cmd_compare(args) -> int:
     else:
         runs = rb.runs_of(args.sweep or "N", args.N, args.h_dx)
         t_book = args.t_end or (1000.0 if start == "grid" else 10000.0)
-    integrators = tuple(args.integrator or ["rk4"])
-    for N, h in runs:  # every scene of the sweep validated before the grid runs
-        for w in walls:
-            for rem in remedies:
-                for integrator in integrators:
-                    rb.spam_scene(N, h, w, sides, dt, t_book, T_floor=args.T_floor, remedy=rem, integrator=integrator)
+    cases = rb.cases_of(runs, walls, remedies, tuple(args.integrator or ["rk4"]))
+    options = rb.Options(sides, start, dt, t_book, args.T_floor)
+    for case in cases:  # every scene of the sweep validated before the grid runs
+        case.scene(options)
     _threads(args.threads)
     with Staged(out, keep=("cache",)) as tmp:  # the grid reference cached by code version is reused
-        report = rb.compare(runs, walls, sides, start, dt, t_book, args.grid or 100, tmp, args.json,
-                            progress=not args.quiet, T_floor=args.T_floor, remedies=remedies, integrators=integrators)
+        report = rb.compare(cases, options, args.grid or 100, tmp, args.json, progress=not args.quiet)
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 

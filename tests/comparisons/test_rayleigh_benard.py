@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from comparisons import rayleigh_benard as rb
+from comparisons.convergence import observed_order, verdict
+from comparisons.rayleigh_benard import sweep
 
 
 @pytest.fixture(scope="module")
@@ -63,18 +65,18 @@ def test_start_from_grid_reproduces_the_grid_fields(grid):
 
 def test_observed_order_and_floor():
     x = np.array([25.0, 50.0, 100.0, 200.0])
-    fit = rb.observed_order(x, 3.0 * x ** -2.0)
+    fit = observed_order(x, 3.0 * x ** -2.0)
     assert fit["order"] == pytest.approx(2.0, abs=1e-12) and fit["order_sigma"] < 1e-10 and fit["converges"]
-    floored = rb.observed_order(x, 0.02 + 50.0 * x ** -1.5)
+    floored = observed_order(x, 0.02 + 50.0 * x ** -1.5)
     assert floored["floor"] == pytest.approx(0.02, rel=1e-6) and floored["order_with_floor"] == pytest.approx(1.5)
-    flat = rb.observed_order(x[:3], [0.3, 0.31, 0.29])
+    flat = observed_order(x[:3], [0.3, 0.31, 0.29])
     assert not flat["converges"]
-    constant = rb.observed_order(x[:3], 0.0042 * x[:3] ** -1e-9)  # p = 1e-9 +- 1e-16 is no order
+    constant = observed_order(x[:3], 0.0042 * x[:3] ** -1e-9)  # p = 1e-9 +- 1e-16 is no order
     assert not constant["converges"]
-    assert "does not converge" in rb.verdict("ke", flat)
-    assert "too few" in rb.verdict("ke", rb.observed_order(x[:2], [0.2, 0.1]))
-    crossing = rb.observed_order(x[:3], [-0.9, -0.2, 0.15])
-    assert crossing["crosses_zero"] and not crossing["converges"] and "sign" in rb.verdict("ke", crossing)
+    assert "does not converge" in verdict("ke", flat)
+    assert "too few" in verdict("ke", observed_order(x[:2], [0.2, 0.1]))
+    crossing = observed_order(x[:3], [-0.9, -0.2, 0.15])
+    assert crossing["crosses_zero"] and not crossing["converges"] and "sign" in verdict("ke", crossing)
 
 
 def test_predicted_cost_grows_like_n_to_the_three_halves():
@@ -89,13 +91,11 @@ def test_coarse_comparison(tmp_path, grid):
     ceiling, and close their energy budget to 5 %; the rows carry
     every column in CSV and JSON."""
     runs = [(450, 3.0), (1250, 3.0)]
-    cache = tmp_path / "cache"
-    cache.mkdir()
-    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
-             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
-    report = rb.compare(runs, ("static", "dynamic"), "rigid", "rest", 0.2, 200.0, 100, tmp_path, progress=False,
+    rb.write_cache(grid, tmp_path / "cache")
+    options = rb.Options("rigid", "rest", 0.2, 200.0)
+    report = rb.compare(rb.cases_of(runs, ("static", "dynamic")), options, 100, tmp_path, progress=False,
                         echo=lambda *_: None)
-    big = rb.run_spam(5000, 3.0, grid, "dynamic", "rest", 0.2, 200.0, progress=False)["row"]
+    big = rb.run_spam(rb.Case(5000, 3.0, "dynamic"), grid, options, progress=False)["row"]
     spam = [r for r in report["rows"] if r["solver"] == "spam"]
     assert len(spam) == 4
     dynamic = sorted((r for r in spam if r["walls"] == "dynamic"), key=lambda r: r["N"]) + [big]
@@ -122,11 +122,8 @@ def test_coarse_comparison(tmp_path, grid):
 
 def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
     """Ctrl-C during the second run: the first run's row is already in rows.csv and comparison.json."""
-    cache = tmp_path / "cache"
-    cache.mkdir()
-    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
-             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
-    real = rb.run_spam
+    rb.write_cache(grid, tmp_path / "cache")
+    real = sweep.run_spam
     calls = []
 
     def interrupted(*args, **kwargs):
@@ -135,9 +132,9 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
             raise KeyboardInterrupt
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(rb, "run_spam", interrupted)
+    monkeypatch.setattr(sweep, "run_spam", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        rb.compare([(450, 3.0), (1250, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 20.0, 100, tmp_path,
+        rb.compare(rb.cases_of([(450, 3.0), (1250, 3.0)]), rb.Options(t_book=20.0), 100, tmp_path,
                    progress=False, echo=lambda *_: None)
     rows = list(csv.DictReader((tmp_path / "rows.csv").read_text().splitlines()))
     assert [r["solver"] for r in rows] == ["fd", "spam"] and rows[1]["N"] == "450"
@@ -148,15 +145,11 @@ def test_a_sweep_that_would_not_end_is_refused_before_its_runs(tmp_path, grid, m
     """At the measured speed the predicted cost of each run is checked before the first one starts."""
     from spam.core.scene import SceneError
 
-    cache = tmp_path / "cache"
-    cache.mkdir()
-    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
-             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
-    monkeypatch.setattr(rb, "measure_throughput", lambda *a, **k: 1.0)  # one particle-update per second
-    monkeypatch.setattr(rb, "run_spam", lambda *a, **k: pytest.fail("a run started"))
+    rb.write_cache(grid, tmp_path / "cache")
+    monkeypatch.setattr(sweep, "measure_throughput", lambda *a, **k: 1.0)  # one particle-update per second
+    monkeypatch.setattr(sweep, "run_spam", lambda *a, **k: pytest.fail("a run started"))
     with pytest.raises(SceneError, match="days"):
-        rb.compare([(450, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 1000.0, 100, tmp_path, progress=False,
-                   echo=lambda *_: None)
+        rb.compare(rb.cases_of([(450, 3.0)]), rb.Options(), 100, tmp_path, progress=False, echo=lambda *_: None)
 
 
 def test_average_uses_the_runs_weight_function():

@@ -1,0 +1,129 @@
+"""What a SPAM run is measured by against the grid: its fields interpolated onto the grid's nodes (the f0 average
+of book 4.6, images and wall particles included), the field errors, the kinetic-energy and Nusselt measures and
+the energy budget; and the start from the grid's steady state."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from comparisons.rayleigh_benard.reference import GridReference
+from comparisons.rayleigh_benard.scaling import H0, M0
+
+
+def from_grid(grid: GridReference):
+    """A SPAM state factory: the grid's steady state on the particles. The lattice is stretched onto the grid's
+    density (a uniform lattice would start far from hydrostatic balance: the convecting core is nearly isothermal,
+    so its density falls with height), then each particle takes the grid's velocity and temperature there."""
+    from spam.solver import initial_state
+
+    def factory(scene):
+        y, model, rates = initial_state(scene)
+        lower, upper = np.asarray(scene.domain.lower), np.asarray(scene.domain.upper)
+        s = H0 / (upper[1] - lower[1])
+        n, D = model.n_mobile, model.dim
+        x = y[:n, :D] * s
+        y[:n, 0], y[:n, 1] = (c / s for c in stretch_to_density(grid, x[:, 0], x[:, 1]))
+        vx, vy, T = grid.sample(y[:n, :D] * s)
+        y[:n, D], y[:n, D + 1] = vx, vy
+        y[:n, rates.col_e] = T * model.cv
+        return y, model, rates
+
+    return factory
+
+
+def stretch_to_density(grid: GridReference, x, y):
+    """A uniform lattice (book units) moved onto the grid's density (a Knothe-Rosenblatt map): columns move so
+    that the mass left of each equals the grid's, then heights within each column so that the mass below each
+    point equals the grid column's. Returns the new (x, y)."""
+    g = grid.model.grid
+    rho = grid.model.split(grid.state)[0]  # zone densities, (ny, nx)
+    x_edges = g.lower[0] + g.dx * np.arange(g.nx + 1)
+    y_edges = g.lower[1] + g.dy * np.arange(g.ny + 1)
+    columns = np.concatenate([[0.0], np.cumsum(rho.sum(axis=0))])
+    x_new = np.interp((x - g.lower[0]) / g.width, columns / columns[-1], x_edges)
+    below = np.concatenate([np.zeros((1, g.nx)), np.cumsum(rho, axis=0)])
+    below /= below[-1]
+    fraction = (y - g.lower[1]) / g.height
+    y_new = np.empty_like(y)
+    for column in np.unique(x_new):  # a loop over lattice columns, each a vectorised inversion
+        on = x_new == column
+        i = min(int((column - g.lower[0]) / g.dx), g.nx - 1)
+        y_new[on] = np.interp(fraction[on], below[:, i], y_edges)
+    return x_new, y_new
+
+
+def particles_and_images(rates, y, t):
+    """Positions, velocities and temperatures of every point a smooth-particle average sees: the particles, the
+    fixed wall particles and the mirror images with the values their wall rule gives them [book 4.6, 5.10]."""
+    m = rates.m
+    D = m.dim
+    x = rates.positions(y, t)
+    v = y[:, D:2 * D]
+    T = (m.gamma - 1.0) * y[:, rates.col_e]
+    if rates.ghosts is None:
+        return x, v, T
+    return np.concatenate([x, rates.ghosts.build(x, t)]), rates.ghosts.velocity(v), rates.ghosts.temperature(T)
+
+
+def average_at(points, rates, X, values):
+    """f0 (mesh) average [book 4.6] of `values` carried by points X (from `particles_and_images`) at `points`."""
+    from spam.interpolation import to_grid
+    from spam.kernels import KERNELS, Kernel
+
+    m = rates.m
+    b = m.boundaries
+    k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.dim, m.h)
+    lower = np.where(b.periodic, b.lower, b.lower - 3.0 * m.h)
+    upper = np.where(b.periodic, b.upper, b.upper + 3.0 * m.h)
+    return to_grid(points, X, values, k, lower=lower, upper=upper, periodic=b.periodic)[0]
+
+
+def spam_on_grid(rates, y, t, grid: GridReference, scale: float):
+    """SPAM (vx, vy, T) f0-averaged onto the grid's nodes, images and wall particles included."""
+    X, V, T = particles_and_images(rates, y, t)
+    gx, gy = grid.nodes()
+    points = np.column_stack([gx.ravel(), gy.ravel()]) / scale
+    return [average_at(points, rates, X, f).reshape(gx.shape) for f in (V[:, 0], V[:, 1], T)]
+
+
+def compare_fields(spam_fields, grid: GridReference) -> dict:
+    """Relative L2 velocity error |v_s - v_g| / |v_g| and RMS temperature error / Delta T over the nodes, and the
+    kinetic energy of the smoothed SPAM flow by the grid's own formula (grid density, SPAM velocities): unlike the
+    particles' KE it leaves out the particle-scale velocity noise."""
+    vx, vy, T = grid.fields()
+    sx, sy, sT = spam_fields
+    dT = grid.final.get("delta_T", 1.0)
+    rho, _, _, e, _ = grid.model.split(grid.state)
+    smooth = grid.model.diagnostics(grid.model.pack(rho, sx, sy, e), 1.0)["kinetic_energy"] / grid.final["mass"]
+    return {"velocity_l2": float(np.sqrt(np.sum((sx - vx) ** 2 + (sy - vy) ** 2) / np.sum(vx ** 2 + vy ** 2))),
+            "temperature_l2": float(np.sqrt(np.mean((sT - T) ** 2)) / dT),
+            "ke_field_book": float(smooth * M0), "ke_field_error": float(smooth / grid.ke_per_mass - 1.0)}
+
+
+def kinetic_energy_measures(t_book, ke, grid: GridReference, start: str) -> dict:
+    """The particles' kinetic energy (book units, its history `ke` at book times `t_book`) against the grid's:
+    at the same book time (the steady value when started from the grid), against the grid's Richardson limit once
+    the grid is steady, its drift over the last fifth of the run and the RMS distance of the histories."""
+    history = np.full_like(ke, grid.ke_book) if start == "grid" else \
+        np.interp(t_book, grid.time, grid.ke_history_book)
+    grid_steady = start == "grid" or t_book[-1] >= grid.final.get("steady_at", float("inf"))
+    tail = t_book >= 0.8 * t_book[-1]
+    return {"ke_book": float(ke[-1]), "ke_error": float(ke[-1] / history[-1] - 1.0),
+            "ke_error_converged": float(ke[-1] / grid.ke_limit - 1.0) if grid_steady else float("nan"),
+            "ke_drift": float((ke[-1] - ke[tail][0]) / grid.ke_book),
+            "ke_history_difference": float(np.sqrt(np.mean((ke - history) ** 2)) / grid.ke_book)}
+
+
+def wall_measures(series: dict, tail, rest_heat: float) -> dict:
+    """Nusselt numbers of floor and ceiling (their mean heat over the `tail` of the run against the rest state's
+    `rest_heat`) and the energy budget: heat in and out, the work of gravity and of the walls, its residual."""
+    from spam.diagnostics import energy_budget
+
+    budget = energy_budget(series)
+    return {"nusselt_bottom": float(np.mean(np.asarray(series["heat_y_lower"])[tail]) / rest_heat),
+            "nusselt_top": float(-np.mean(np.asarray(series["heat_y_upper"])[tail]) / rest_heat),
+            "energy_change": budget["energy_change"], "heat_in": budget["heat_y_lower"],
+            "heat_out": -budget["heat_y_upper"], "gravity_work": budget["gravity_work"],
+            "wall_work": sum(v for k, v in budget.items() if k.startswith("work_")),
+            "budget_residual": budget["residual"] / max(abs(budget["heat_y_lower"]), 1e-300),
+            "mass_drift": float(series["mass"][-1] / series["mass"][0] - 1.0)}

@@ -1,0 +1,315 @@
+"""The sweep: the runs of a sweep and their predicted cost, one SPAM run against the grid (its row), the row of a
+run that blew up, the whole comparison written after every run, and the walk over a finished comparison's runs
+(rescore, diagnose)."""
+
+from __future__ import annotations
+
+import json
+import re
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kinetic_energy_measures, spam_on_grid, \
+    wall_measures
+from comparisons.rayleigh_benard.reference import GridReference, grid_reference
+from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, plots, work_precision
+from comparisons.rayleigh_benard.scaling import H0, M0, box_height, joint_h, rb_n, spam_scene
+from spam.core.result import read_result, scene_name
+from spam.core.result.provenance import code_version
+
+#: default particle numbers of each sweep, and the smoothing lengths in lattice spacings
+SWEEPS = {"N": dict(N=(1250, 5000, 20000), h=(3.0,)), "h": dict(N=(5000,), h=(2.0, 2.5, 3.0, 4.0)),
+          "joint": dict(N=(1250, 5000, 20000), h=None)}
+
+
+@dataclass(frozen=True)
+class Options:
+    """What every SPAM run of a comparison shares: the side walls (the grid's too), the start ('grid' or 'rest'),
+    the time step, the run length in book time units and the floor of the mirror images' temperature."""
+
+    sides: str = "rigid"
+    start: str = "grid"
+    dt: float = 0.2
+    t_book: float = 1000.0
+    T_floor: float | None = None
+
+
+@dataclass(frozen=True)
+class Case:
+    """One SPAM run of a sweep: particle number, h/dx, wall rule, particle scheme and time integrator."""
+
+    N: int
+    h_dx: float
+    walls: str = "dynamic"
+    remedy: str = "book"
+    integrator: str = "rk4"
+
+    def scene(self, options: Options):
+        return spam_scene(self.N, self.h_dx, self.walls, options.sides, options.dt, options.t_book,
+                          T_floor=options.T_floor, remedy=self.remedy, integrator=self.integrator)
+
+    @property
+    def folder(self) -> str:
+        """The run's folder in the comparison's output."""
+        return (f"N{self.N}-h{self.h_dx:g}-{self.walls}" + ("" if self.remedy == "book" else f"-{self.remedy}")
+                + ("" if self.integrator == "rk4" else f"-{self.integrator}"))
+
+    @property
+    def label(self) -> str:
+        """The run's name in the KE histories and the plots."""
+        return (f"SPAM N = {rb_n(self.N)}, h/dx = {self.h_dx:g}, {self.walls}, {self.remedy}"
+                + ("" if self.integrator == "rk4" else f", {self.integrator}"))
+
+    def __str__(self) -> str:
+        return f"N = {self.N}, h/dx = {self.h_dx:g}, {self.walls}, {self.remedy}, {self.integrator}"
+
+
+def runs_of(sweep: str, Ns=None, hs=None) -> list[tuple[int, float]]:
+    """(N, h/dx) of each run of a sweep ('N', 'h', 'joint'), or of the given lists."""
+    plan = SWEEPS[sweep]
+    Ns = Ns or plan["N"]
+    if sweep == "joint":
+        return [(N, joint_h(N)) for N in Ns]
+    return [(N, h) for N in Ns for h in (hs or plan["h"])]
+
+
+def cases_of(runs, walls=("dynamic",), remedies=("book",), integrators=("rk4",)) -> list[Case]:
+    """One case per (N, h/dx) of `runs`, wall rule, particle scheme and integrator, in that order."""
+    return [Case(N, h, w, rem, i) for N, h in runs for w in walls for rem in remedies for i in integrators]
+
+
+def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float,
+                      integrator: str = "rk4") -> list[float]:
+    """Cost of each run: N particles x steps (proportional to H = sqrt(N/2)) x the integrator's evaluations per
+    step / throughput, times the neighbour count relative to h/dx = 3 (each pair pass costs in proportion to it)."""
+    from spam.integrators import EVALUATIONS
+
+    out = []
+    for N, h in runs:
+        n = box_height(N)
+        steps = t_book * n / H0 / dt
+        out.append(2 * n * n * steps * EVALUATIONS[integrator] / updates_per_second * (h / 3.0) ** 2)
+    return out
+
+
+def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
+    """Particle-updates per second (one update = one right-hand-side evaluation of one particle) of full RK4 steps
+    of the Rayleigh-Benard scene at N, compiled code, with the time loop's per-step work, for at least a second."""
+    from spam.integrators import EVALUATIONS, INTEGRATORS
+    from spam.solver import initial_state
+
+    y, model, rates = initial_state(spam_scene(N, 3.0, walls, sides))
+    rk4 = INTEGRATORS["rk4"]
+    y = rates.post_step(rk4(rates, y, 0.0, dt), dt)
+    start, steps = time.perf_counter(), 0
+    while time.perf_counter() - start < 1.0 or steps < 3:
+        y = rates.post_step(rk4(rates, y, 0.0, dt), dt)
+        steps += 1
+    return EVALUATIONS["rk4"] * model.n_mobile * steps / (time.perf_counter() - start)
+
+
+def run_spam(case: Case, grid: GridReference, options: Options = Options(), out_dir=None, progress=True) -> dict:
+    """One SPAM run against the grid: the row of the comparison table, plus its KE history (book units)."""
+    from comparisons.report import git_revision
+    from spam import solver
+    from spam.diagnostics import moment_errors
+
+    scene = case.scene(options)
+    factory = from_grid(grid) if options.start == "grid" else solver.initial_state
+    result = solver.run(scene, out_dir=out_dir, progress=progress, state_factory=factory)
+    scale = H0 / (scene.domain.upper[1] - scene.domain.lower[1])
+    s = result.series
+    t_b = np.asarray(s["time"]) * scale
+    ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
+    fields = spam_on_grid(result.rates, result.state, s["time"][-1], grid, scale)
+    # the rest state's wall heat W kappa Delta T / H, kappa = rho c_v D_T, unit mean density, c_v = 1, W = 2 H
+    rest_heat = 2.0 * scene.effects.heat_conduction.D_T * grid.final.get("delta_T", 1.0)
+    row = {
+        "scene": scene.name, "solver": "spam", "remedy": case.remedy, "integrator": case.integrator,
+        "walls": case.walls, "sides": grid.sides, "start": options.start,
+        "N": result.model.n_mobile, "h_dx": case.h_dx, "neighbours": float(np.mean(s["neighbours"])),
+        "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": options.dt,
+        **kinetic_energy_measures(t_b, ke, grid, options.start),
+        **compare_fields(fields, grid),
+        **moment_errors(result.rates, result.state, s["time"][-1]),
+        **wall_measures(s, t_b >= 0.8 * t_b[-1], rest_heat),
+        "wall_seconds": result.wall_seconds,
+        "particle_updates_per_second": result.counters["particle_updates_per_second"],
+        "git": git_revision(),
+    }
+    return {"row": row, "t_book": t_b, "ke_book": ke, "fields": fields, "result": result}
+
+
+def blown_up(case: Case, grid: GridReference, options: Options, run_dir: Path, message: str) -> dict:
+    """The row (and KE history to the failure) of a run that stopped on a numerical blow-up: its measures are NaN,
+    `status` says where and when, and its last good state is in run_dir/fields."""
+    from comparisons.report import git_revision
+
+    run = read_result(run_dir)
+    s = run["series"]
+    scale = H0 / box_height(case.N)
+    t_b = np.asarray(s["time"]) * scale
+    ke = np.asarray(s["kinetic_energy"], dtype=float) / s["mass"][-1] * M0
+    row = {**{c: float("nan") for c in COLUMNS}, "scene": scene_name(run),
+           "solver": "spam", "remedy": case.remedy, "integrator": case.integrator, "walls": case.walls,
+           "sides": grid.sides, "start": options.start, "N": rb_n(case.N), "h_dx": case.h_dx, "dt": options.dt,
+           "t_book": float(t_b[-1]), "ke_book": float(ke[-1]), "wall_seconds": run["wall_seconds"],
+           "status": f"blown-up: {message}", "git": git_revision()}
+    return {"row": row, "t_book": t_b, "ke_book": ke}
+
+
+def grid_row(grid: GridReference) -> dict:
+    """The grid reference as a table row: its own KE error against the Richardson limit of its study."""
+    from comparisons.report import git_revision
+
+    f = grid.final
+    return {**{c: float("nan") for c in COLUMNS},
+            "scene": f"book-5.10-grid-{grid.sides}", "solver": "fd", "walls": "grid", "sides": grid.sides,
+            "start": "rest", "N": grid.nx * grid.ny, "h_dx": float("nan"), "neighbours": float("nan"),
+            "t_book": f["time"], "steps": f["steps"], "dt": f["dt"], "ke_book": grid.ke_book, "ke_error": 0.0,
+            "ke_error_converged": grid.ke_book / grid.ke_limit - 1.0, "ke_drift": 0.0, "ke_history_difference": 0.0,
+            "velocity_l2": 0.0, "temperature_l2": 0.0, "ke_field_book": grid.ke_book, "ke_field_error": 0.0,
+            "nusselt_bottom": f["nusselt_bottom"],
+            "nusselt_top": f["nusselt_top"], "mass_drift": f["mass_relative_drift"],
+            "budget_residual": f["energy_budget_relative"], "wall_seconds": grid.wall_seconds,
+            "zone_updates_per_second": grid.nx * grid.ny * f["steps"] / max(grid.wall_seconds, 1e-12),
+            "git": git_revision()}
+
+
+class Comparison:
+    """The comparison as it grows: the rows, KE histories and run folders, written to `out` (and `json_path`)
+    after every run so that Ctrl-C keeps what is finished."""
+
+    def __init__(self, out: Path, grid: GridReference, options: Options, json_path=None):
+        from spam.core.result import provenance
+
+        self.out, self.grid, self.json_path = out, grid, json_path
+        self.rows, self.histories, self.run_dirs = [grid_row(grid)], {}, {}
+        self.meta = {"provenance": provenance(), "grid": {
+            "nx": grid.nx, "ny": grid.ny, "sides": grid.sides, "ke_book": grid.ke_book,
+            "converged": grid.converged.get("kinetic_energy", {}),
+            "history": {"t_book": grid.time.tolist(), "ke_book": grid.ke_history_book.tolist()}},
+            "dt": options.dt, "t_book": options.t_book, "start": options.start, "T_floor": options.T_floor}
+        self.report = {}
+
+    def add(self, case: Case, run: dict):
+        self.rows.append(run["row"])
+        self.histories[case.label] = (run["t_book"], run["ke_book"])
+        self.run_dirs[case.label] = case.folder
+        self.write()
+
+    def write(self):
+        from comparisons.report import write_csv
+        from spam.core.jsonio import write_json
+
+        out, rows = self.out, self.rows
+        self.report.update(rows=rows, fits=fits(rows), work_precision=work_precision(rows, self.grid), **self.meta,
+                           histories={k: {"t_book": t.tolist(), "ke_book": ke.tolist()}
+                                      for k, (t, ke) in self.histories.items()}, run_dirs=self.run_dirs)
+        write_csv(out / "rows.csv", rows)
+        write_csv(out / "work_precision.csv", self.report["work_precision"])
+        write_json(out / "comparison.json", self.report)
+        if self.json_path:
+            write_json(self.json_path, self.report)
+        for label, (t, ke) in self.histories.items():
+            write_csv(out / f"ke_history-{re.sub(r'[^A-Za-z0-9.]+', '-', label).strip('-')}.csv",
+                      [{"t_book": a, "ke_book": b} for a, b in zip(t, ke)])
+        if any(r["solver"] == "spam" for r in rows):
+            plots(out, self.histories, self.grid, rows, self.report["work_precision"])
+
+    def print(self, echo=print):
+        from comparisons.report import markdown_table
+
+        echo("\n" + markdown_table(self.rows, list(SHOWN)))
+        if self.report.get("fits"):
+            echo("\n" + "\n".join(f["statement"] for f in self.report["fits"]))
+        echo("\nwork-precision (cheapest first):\n" + markdown_table(self.report["work_precision"]))
+        echo(f"\nwrote {self.out / 'rows.csv'}, {self.out / 'comparison.json'} and the plots in {self.out}")
+
+
+def _predicted_costs(cases: list[Case], options: Options, echo) -> list[float]:
+    """Each case's predicted seconds at the throughput measured now; a sweep that would not end is refused."""
+    from spam.core.guards import require_eta
+
+    # per evaluation, so probed at the default dt: at a --dt beyond the stable step the probe itself would blow up
+    rate = measure_throughput(cases[0].walls, options.sides)
+    cost = [predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, rate, c.integrator)[0] for c in cases]
+    echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
+         + ", ".join(f"{c}: {s:.0f} s" for c, s in zip(cases, cost)) + f"; total {sum(cost):.0f} s")
+    for c, s in zip(cases, cost):  # the measured speed refuses a sweep that would not end
+        require_eta(s * rate, f"the run at {c}", per_second=rate)
+    return cost
+
+
+def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Path("runs/compare-rayleigh-benard"),
+            json_path=None, progress=True, echo=print) -> dict:
+    """Grid reference, predicted cost, then one SPAM run per case (`cases_of`); rows written after every run so
+    that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision, ...}."""
+    from spam.core.result import SimulationError
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    grid = grid_reference(options.sides, grid_nx, cache=out / "cache", progress=progress)
+    echo(f"grid reference: {grid.nx} x {grid.ny} zones, {options.sides} sides, KE = {grid.ke_book:.4f} "
+         f"(Richardson limit {grid.ke_limit:.4f}, so the grid's own KE error is "
+         f"{grid.ke_book / grid.ke_limit - 1.0:+.2%}), {grid.wall_seconds:.1f} s")
+    cost = _predicted_costs(cases, options, echo)
+    table = Comparison(out, grid, options, json_path)
+    try:
+        for case, predicted in zip(cases, cost):
+            try:
+                run = run_spam(case, grid, options, out_dir=out / case.folder, progress=progress)
+            except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
+                echo(f"{case}: {exc}")
+                run = blown_up(case, grid, options, out / case.folder, str(exc))
+            run["row"]["predicted_seconds"] = predicted
+            table.add(case, run)
+    finally:
+        table.write()
+        table.print(echo)
+    return table.report
+
+
+def finished_runs(out: Path, report: dict):
+    """(label, run folder, result.json, its row, its scene) of every SPAM run of the comparison in `out` that did
+    not blow up; the scene rebuilt with the run's own remedy and integrator."""
+    for label, folder in report["run_dirs"].items():
+        run = read_result(Path(out) / folder)
+        row = next(r for r in report["rows"] if r["scene"] == scene_name(run))
+        if str(row.get("status", "")).startswith("blown-up"):
+            continue
+        case = Case(row["N"], row["h_dx"], row["walls"], row.get("remedy", "book"), row.get("integrator", "rk4"))
+        scene = case.scene(Options(row["sides"], row["start"], row["dt"], row["t_book"], report.get("T_floor")))
+        yield label, Path(out) / folder, run, row, scene
+
+
+def rescore(out: Path, progress: bool = True, echo=print) -> dict:
+    """Re-evaluate the field measures (L2 errors, smoothed-field KE) of the finished runs in `out` with the current
+    code, from each run's final snapshot, and rewrite the rows; the runs themselves are not repeated."""
+    from comparisons.report import write_csv
+    from spam.core.jsonio import nan_for_null, write_json
+    from spam.diagnostics import moment_errors
+    from spam.solver import initial_state
+
+    out = Path(out)
+    report = json.loads((out / "comparison.json").read_text())
+    report["rows"] = nan_for_null(report["rows"])
+    grid = grid_reference(report["grid"]["sides"], report["grid"]["nx"], cache=out / "cache", progress=progress)
+    for label, folder, run, row, scene in finished_runs(out, report):
+        state = np.load(folder / run["snapshots"][-1]["npz"])
+        _, _, rates = initial_state(scene)
+        H = scene.domain.upper[1] - scene.domain.lower[1]
+        t = float(state["time"])
+        row.update(compare_fields(spam_on_grid(rates, state["y"], t, grid, H0 / H), grid))
+        row.update(moment_errors(rates, state["y"], t))
+        row["rescored_with"] = code_version()
+        echo(f"{label}: velocity_l2 {row['velocity_l2']:.4g}, temperature_l2 {row['temperature_l2']:.4g}, "
+             f"ke_field_error {row['ke_field_error']:+.4g}, zeroth_moment {row['zeroth_moment']:.3g}, "
+             f"first_moment {row['first_moment']:.3g}")
+    report["fits"] = fits(report["rows"])
+    write_csv(out / "rows.csv", report["rows"])
+    write_json(out / "comparison.json", report)
+    return report
