@@ -53,7 +53,7 @@ def _tensile(quick: bool):
     from spam import stability
 
     for remedy in (("none", "artificial_stress") if quick else tuple(stability.REMEDIES)):
-        r = stability.run(remedy, overrides=["time.t_end=100.0"] if quick else ())
+        r = stability.run(remedy, changes={"time.t_end": 100.0} if quick else None)
         verdict = "unstable" if r["growth"] > 100 else "held" if r["growth"] <= 1 + 1e-9 else "slowed"
         yield _row(f"tensile instability, remedy {remedy}", "8.3", "unstable" if remedy == "none" else "remedied",
                    verdict, r["result"], f"KE growth x{r['growth']:.3g}, rate {r['growth_rate']:.3g}")

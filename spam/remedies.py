@@ -54,12 +54,14 @@ def remedy_settings(name: str) -> dict:
     return settings
 
 
+def remedy_changes(name: str, listed_effects) -> dict:
+    """The scene changes {dotted key: value} (for `Scene.replace`) that turn scheme `name` on for a scene listing
+    `listed_effects` (effect names)."""
+    return {key: value for key, value in remedy_settings(name).items()
+            if not (key.startswith("effects.") and key.split(".")[1] not in (*listed_effects, "particle_shifting"))}
+
+
 def remedy_overrides(name: str, listed_effects) -> list[str]:
-    """`--set` overrides that turn scheme `name` on for a scene listing `listed_effects` (effect names)."""
-    out = []
-    for key, value in remedy_settings(name).items():
-        section, effect = key.split(".")[:2]
-        if section == "effects" and effect != "particle_shifting" and effect not in listed_effects:
-            continue  # the scene does not call for this effect: nothing to change
-        out.append(f"{key}={{}}" if value == {} else f'{key}="{value}"')
-    return out
+    """The same changes as `--set key=value` overrides, the form a user types."""
+    return [f"{key}={{}}" if value == {} else f'{key}="{value}"'
+            for key, value in remedy_changes(name, listed_effects).items()]

@@ -12,13 +12,13 @@ import numpy as np
 
 SCENE = "book-8.3-tensile-instability"
 
-#: remedy -> scene overrides (the core as in book 9.5: 100 (1 - r^2/0.8^2)^4; the others at their defaults)
+#: remedy -> scene changes (the core as in book 9.5: 100 (1 - r^2/0.8^2)^4; the others at their defaults)
 REMEDIES = {
-    "none": [],
-    "core": ["effects.core.epsilon=100.0", "effects.core.sigma=0.8"],
-    "artificial_viscosity": ["effects.artificial_viscosity.form=pair"],
-    "xsph": ["effects.xsph={}"],
-    "artificial_stress": ["effects.artificial_stress.epsilon=0.2"],
+    "none": {},
+    "core": {"effects.core.epsilon": 100.0, "effects.core.sigma": 0.8},
+    "artificial_viscosity": {"effects.artificial_viscosity.form": "pair"},
+    "xsph": {"effects.xsph": {}},
+    "artificial_stress": {"effects.artificial_stress.epsilon": 0.2},
 }
 
 
@@ -34,14 +34,15 @@ def growth_rate(t, ke, decades: float = 2.0) -> float:
     return float(np.polyfit(t[window], lk[window], 1)[0])
 
 
-def run(remedy: str = "none", seed: float = 1.6e-5, overrides=(), progress=False):
-    """One run of the Fig. 8.3 scene with a remedy and the seed velocity of particle 0."""
+def run(remedy: str = "none", seed: float = 1.6e-5, changes=None, progress=False):
+    """One run of the Fig. 8.3 scene with a remedy and the seed velocity of particle 0; `changes` {dotted key:
+    value} last."""
     from spam import solver
     from spam.core.scene import load_scene
 
     if remedy not in REMEDIES:
         raise ValueError(f"remedy = {remedy!r}: expected one of {', '.join(REMEDIES)}")
-    scene = load_scene(SCENE, [*REMEDIES[remedy], f"initial.kick=[0, {seed}, 0.0]", *overrides], solver=solver)
+    scene = load_scene(SCENE, {**REMEDIES[remedy], "initial.kick": [0, seed, 0.0], **(changes or {})}, solver=solver)
     result = solver.run(scene, progress=progress)
     t, ke = np.asarray(result.series["time"]), np.asarray(result.series["kinetic_energy"])
     return {"remedy": remedy, "seed": seed, "time": t, "kinetic_energy": ke, "growth_rate": growth_rate(t, ke),

@@ -99,7 +99,7 @@ def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = Non
     from comparisons.solvers import load_scene
 
     ny = nx // 2
-    scene = load_scene(SCENES / f"book-5.10-grid-{sides}.toml", [f"resolution.nx={nx}", f"resolution.ny={ny}"])
+    scene = load_scene(SCENES / f"book-5.10-grid-{sides}.toml", {"resolution.nx": nx, "resolution.ny": ny})
     model, _, _ = solver.build(scene)
     stored = None if cache is None else cache_file(cache, sides, nx, ny)
     if stored is not None and stored.is_file():

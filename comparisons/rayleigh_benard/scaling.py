@@ -45,7 +45,7 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
     image temperatures of the mirror walls from below (the remedy for the dynamic mirror's negative images);
     `remedy` names the particle scheme (spam/remedies.py), `integrator` the time.integrator."""
     from comparisons.solvers import load_scene
-    from spam.remedies import remedy_overrides
+    from spam.remedies import remedy_changes
 
     if walls not in WALLS:
         raise ValueError(f"walls = {walls!r}: expected one of {', '.join(WALLS)}")
@@ -54,16 +54,16 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
     n = box_height(N)
     s = n / H0
     base = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{walls}.toml")
-    nu, D = base.effects.viscosity.nu * s, base.effects.heat_conduction.D_T * s
-    g = base.effects.gravity.g[1] / s
-    overrides = [f"domain.upper=[{2.0 * n}, {float(n)}]", f"initial.counts=[{2 * n}, {n}]", f"resolution.h={h_dx}",
-                 f"effects.viscosity.nu={nu}", f"effects.heat_conduction.D_T={D}", f"effects.gravity.g=[0.0, {g}]",
-                 f"time.dt={dt}", f"time.integrator={integrator}", f"time.t_end={t_book * s}",
-                 f"output.every={max(1, int(round(every_book * s / dt)))}",
-                 "output.snapshots=0", f"scene.name=rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}-{remedy}"]
-    overrides += remedy_overrides(remedy, base.effects.keys())
+    changes = {"domain.upper": [2.0 * n, float(n)], "initial.counts": [2 * n, n], "resolution.h": h_dx,
+               "effects.viscosity.nu": base.effects.viscosity.nu * s,
+               "effects.heat_conduction.D_T": base.effects.heat_conduction.D_T * s,
+               "effects.gravity.g": [0.0, base.effects.gravity.g[1] / s],
+               "time.dt": dt, "time.integrator": integrator, "time.t_end": t_book * s,
+               "output.every": max(1, int(round(every_book * s / dt))), "output.snapshots": 0,
+               "scene.name": f"rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}-{remedy}",
+               **remedy_changes(remedy, base.effects.keys())}
     if sides == "periodic":
-        overrides.append("boundaries.x=periodic")
+        changes["boundaries.x"] = "periodic"
     if T_floor is not None:
-        overrides += [f"boundaries.y_lower.T_floor={T_floor}", f"boundaries.y_upper.T_floor={T_floor}"]
-    return load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{walls}.toml", overrides)
+        changes.update({"boundaries.y_lower.T_floor": T_floor, "boundaries.y_upper.T_floor": T_floor})
+    return base.replace(changes)

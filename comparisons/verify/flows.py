@@ -71,45 +71,43 @@ class Flow:
 
     def scene(self, n: int, h_dx: float, remedy: str = "book", walls: str | None = None):
         """The flow's scene at lattice size n with h/dx, the named particle scheme and wall rule."""
-        from spam.remedies import remedy_overrides
+        from spam.remedies import remedy_changes
         from comparisons.solvers import load_scene
 
-        path = SCENES / f"{self.scene_name}.toml"
-        base = load_scene(path)
+        base = load_scene(SCENES / f"{self.scene_name}.toml")
         s = n / self.n0
-        overrides = [f"resolution.h={h_dx}", "output.snapshots=0",
-                     f"scene.name={self.name}-n{n}-h{h_dx:g}-{remedy}" + (f"-{walls}" if walls else "")]
         upper = list(base.domain.upper)
         counts = list(base.initial.counts)
         for a in self.scaled_axes:
             upper[a] *= s
             counts[a] = int(round(counts[a] * s))
-        overrides += [f"domain.upper={upper}", f"initial.counts={counts}"]
+        changes = {"resolution.h": h_dx, "output.snapshots": 0,
+                   "scene.name": f"{self.name}-n{n}-h{h_dx:g}-{remedy}" + (f"-{walls}" if walls else ""),
+                   "domain.upper": upper, "initial.counts": counts}
         for key in self.scale:
             section, *parts = key.split(".")
             value = getattr(base, section)
             for part in parts:
                 value = value[part]
-            overrides.append(f"{key}={value * s}")
+            changes[key] = value * s
         if self.gravity_scaled:
-            g = [v / s for v in base.effects.gravity.g]
-            overrides.append(f"effects.gravity.g={g}")
-        overrides += wall_overrides(walls, base) if walls and walls != "periodic" else []
-        overrides += remedy_overrides(remedy, base.effects.keys())
-        return load_scene(path, overrides)
+            changes["effects.gravity.g"] = [v / s for v in base.effects.gravity.g]
+        if walls and walls != "periodic":
+            changes.update(wall_changes(walls, base))
+        return base.replace({**changes, **remedy_changes(remedy, base.effects.keys())})
 
 
-def wall_overrides(rule: str, base) -> list[str]:
-    """Overrides that give the y walls of `base` the wall rule: dynamic or static mirrors, or fixed particles."""
+def wall_changes(rule: str, base) -> dict:
+    """The changes that give the y walls of `base` the wall rule: dynamic or static mirrors, or fixed particles."""
     gas = base.material.eos == "ideal_gas"
     if rule not in WALL_RULES:
         raise ValueError(f"walls = {rule!r}: expected one of {', '.join(WALL_RULES)}")
     velocity = "dynamic" if rule == "dynamic" else "static"
-    out = ["boundaries.y=fixed"] if rule == "fixed" else []
+    out = {"boundaries.y": "fixed"} if rule == "fixed" else {}
     for side in ("y_lower", "y_upper"):
-        out.append(f"boundaries.{side}.velocity={velocity}")
+        out[f"boundaries.{side}.velocity"] = velocity
         if gas:
-            out.append(f"boundaries.{side}.temperature={'dynamic' if rule == 'dynamic' else 'static'}")
+            out[f"boundaries.{side}.temperature"] = "dynamic" if rule == "dynamic" else "static"
     return out
 
 

@@ -49,13 +49,15 @@ def prolong(coarse_model, y, fine_model) -> np.ndarray:
     return fine_model.pack(rho_f, *nodes)
 
 
-def sweep(scene_path, levels=((40, 20), (80, 40), (160, 80), (320, 160)), overrides=(), progress=False,
+def sweep(scene_path, levels=((40, 20), (80, 40), (160, 80), (320, 160)), changes=None, progress=False,
           out_dir=None) -> list[dict]:
-    """Steady state at each resolution; one row per level with its final diagnostics and wall time."""
+    """Steady state at each resolution (`changes` {dotted key: value} to the scene); one row per level with its
+    final diagnostics and wall time."""
     rows = []
     previous = None
     for nx, ny in levels:
-        scene = load_scene(scene_path, [*overrides, f"resolution.nx={nx}", f"resolution.ny={ny}"], solver=solver)
+        scene = load_scene(scene_path, {**(changes or {}), "resolution.nx": nx, "resolution.ny": ny},
+                           solver=solver)
         model, _, _ = solver.build(scene)
         start = None if previous is None else prolong(previous[0], previous[1], model)
         result = solver.run(scene, out_dir=None if out_dir is None else f"{out_dir}/{nx}x{ny}", progress=progress,
@@ -124,7 +126,7 @@ def main(argv=None) -> int:
         "source": "ours: continuum.fd (book 2.12 scheme), the scene's box refined; time.safety = 1.0", "cases": {}}
     command = "python -m continuum.fd.convergence " + " ".join(sys.argv[1:] if argv is None else argv)
     for case in args.cases:
-        rows = sweep(CASES[case], levels, overrides=["time.safety=1.0"])
+        rows = sweep(CASES[case], levels, changes={"time.safety": 1.0})
         data["cases"][case] = converged_entry(rows, command)
         out.write_text(json.dumps(data, indent=1))
         print(json.dumps({case: {q: data["cases"][case][q] for q in QUANTITIES}}, indent=1), flush=True)

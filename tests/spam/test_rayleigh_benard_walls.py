@@ -19,7 +19,7 @@ G = 0.02
 
 
 def _rates_at_rest(kind):
-    scene = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{kind}.toml", ["initial.velocity_amplitude=0.0"])
+    scene = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{kind}.toml", {"initial.velocity_amplitude": 0.0})
     y, _, rates = solver.initial_state(scene)
     dy = rates(y, 0.0)
     return y[:, 1], dy[:, 2:4], dy[:, 4]
@@ -45,7 +45,7 @@ def test_static_mirror_disturbs_the_wall_rows():
 def test_fixed_wall_particles_hold_their_place_and_values():
     """Fig. 5.11's fixed boundary particles: 2 h deep layers (6 rows at h = 3) below and above the fluid, at rest,
     at the wall temperature, never moved by the integrator."""
-    scene = load_scene(SCENES / "book-5.10-rayleigh-benard-spam-fixed.toml", ["time.t_end=0", "time.steps=4"])
+    scene = load_scene(SCENES / "book-5.10-rayleigh-benard-spam-fixed.toml", {"time.t_end": 0, "time.steps": 4})
     result = solver.run(scene, progress=False)
     model, y = result.model, result.state
     assert model.frozen == 2 * 6 * 100 and model.n_mobile == 5000
@@ -69,8 +69,7 @@ def test_energy_budget_closes(walls):
     residual = []
     for dt in (0.2, 0.1):
         base = spam_scene(450, 3.0, walls)
-        scene = load_scene(base.path, [*base.overrides, "time.t_end=0", f"time.steps={int(8 / dt)}",
-                                       "output.every=1", f"time.dt={dt}"])
+        scene = base.replace({"time.t_end": 0, "time.steps": int(8 / dt), "output.every": 1, "time.dt": dt})
         budget = energy_budget(solver.run(scene, progress=False).series)
         residual.append(abs(budget["residual"]))
         assert budget["heat_y_lower"] > 0 > budget["heat_y_upper"]

@@ -14,7 +14,7 @@ OURS = json.loads((DATA / "reference" / "book-2.12-fd-converged.json").read_text
 
 def test_kinetic_energy_converges_at_second_order_on_coarse_grids():
     """CI variant: 20 x 10, 40 x 20, 80 x 40. Measured order 2.05; the limit agrees with the 320 x 160 sweep's."""
-    rows = sweep(SCENE, ((20, 10), (40, 20), (80, 40)), overrides=["time.safety=1.0"])
+    rows = sweep(SCENE, ((20, 10), (40, 20), (80, 40)), changes={"time.safety": 1.0})
     fit = richardson([r["dx"] for r in rows], [r["kinetic_energy"] for r in rows])
     assert fit["order"] == pytest.approx(2.0, abs=0.15)
     fine = OURS["periodic"]["kinetic_energy"]
@@ -23,7 +23,7 @@ def test_kinetic_energy_converges_at_second_order_on_coarse_grids():
 
 @pytest.mark.slow
 def test_kinetic_energy_converges_at_second_order_40_to_320():
-    rows = sweep(SCENE, ((40, 20), (80, 40), (160, 80), (320, 160)), overrides=["time.safety=1.0"])
+    rows = sweep(SCENE, ((40, 20), (80, 40), (160, 80), (320, 160)), changes={"time.safety": 1.0})
     fit = richardson([r["dx"] for r in rows], [r["kinetic_energy"] for r in rows])
     assert fit["order"] == pytest.approx(2.0, abs=0.1)
     assert fit["order_coarser_triple"] == pytest.approx(2.0, abs=0.1)
