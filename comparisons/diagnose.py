@@ -34,7 +34,7 @@ def transport_rate(scene, y: np.ndarray, effect: str) -> float:
     k = 2.0 * np.pi / H
     inner = np.all((y[:, :2] > lower + 2 * h) & (y[:, :2] < upper - 2 * h), axis=1)
     mode = np.sin(k * (y[:, 1] - lower[1]))
-    y = y.copy()
+    y = y.copy()  # a perturbed state, so the state's columns are set here (velocity, internal energy)
     y[:, 2:4] = 0.0
     if effect == "viscosity":
         y[:, 2] = 0.01 * mode

@@ -76,3 +76,49 @@ def to_grid(points, x, values, k: Kernel, mass=None, lower=None, upper=None, per
     f, rho = np.empty(n), np.empty(n)
     _mesh_average(X, n, nb, count, mass, values, k.kind, k.norm, k.h, periodic, length, f, rho)
     return f, rho
+
+
+def particles_and_images(rates, y, t):
+    """Positions, velocities and temperatures of every point a smooth-particle average sees: the particles, the
+    fixed wall particles and the mirror images with the values their wall rule gives them [book 4.6, 5.10]."""
+    m = rates.m
+    D = m.dim
+    x = rates.positions(y, t)
+    v = y[:, D:2 * D]
+    T = (m.gamma - 1.0) * y[:, rates.col_e]
+    if rates.ghosts is None:
+        return x, v, T
+    return np.concatenate([x, rates.ghosts.build(x, t)]), rates.ghosts.velocity(v), rates.ghosts.temperature(T)
+
+
+class ParticleSampler:
+    """The fields of a SPAM state (right-hand side `rates`, state `y` at time `t`) at any points: the f0 (mesh)
+    average [book 4.6] with the run's own kernel and h over the particles, the fixed wall particles and the mirror
+    images (`particles_and_images`). A SPAM result carries one for its final state (`Result.on_grid`)."""
+
+    def __init__(self, rates, y, t: float):
+        self.rates, self.y, self.t = rates, y, t
+        self._sources = None
+
+    def sources(self):
+        """(positions, velocities, temperatures) of the particles and their images, built once."""
+        if self._sources is None:
+            self._sources = particles_and_images(self.rates, self.y, self.t)
+        return self._sources
+
+    def average(self, points, values) -> np.ndarray:
+        """The f0 average at `points` of `values` carried by the sources (one value per source point)."""
+        from spam.kernels import KERNELS
+
+        m = self.rates.m
+        b = m.boundaries
+        k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.dim, m.h)
+        lower = np.where(b.periodic, b.lower, b.lower - 3.0 * m.h)
+        upper = np.where(b.periodic, b.upper, b.upper + 3.0 * m.h)
+        return to_grid(points, self.sources()[0], values, k, lower=lower, upper=upper, periodic=b.periodic)[0]
+
+    def __call__(self, points) -> dict:
+        """{velocity_x, velocity_y, temperature} at `points`."""
+        _, v, T = self.sources()
+        return {"velocity_x": self.average(points, v[:, 0]), "velocity_y": self.average(points, v[:, 1]),
+                "temperature": self.average(points, T)}

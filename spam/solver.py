@@ -10,6 +10,7 @@ from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import effect_schemas
 from spam.core.initial_fields import ROLLS, linear_temperature, roll_velocity
 from spam.integrators import INTEGRATORS
+from spam.interpolation import ParticleSampler
 from spam.kernels import KERNELS
 from spam.lattices import TRIANGULAR_SPACING, square, triangular
 from spam import lyapunov
@@ -468,6 +469,7 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
                        "particle_updates": updates,
                        "particle_updates_per_second": updates / max(result.wall_seconds, 1e-12)}
     result.state, result.model, result.rates = clock["y"], model, rates
+    result.sampler = ParticleSampler(rates, clock["y"], clock["t"])
     result.write()
     return result
 

@@ -23,9 +23,9 @@ def from_grid(grid: GridReference):
         n, D = model.n_mobile, model.dim
         x = y[:n, :D] * s
         y[:n, 0], y[:n, 1] = (c / s for c in stretch_to_density(grid, x[:, 0], x[:, 1]))
-        vx, vy, T = grid.sample(y[:n, :D] * s)
-        y[:n, D], y[:n, D + 1] = vx, vy
-        y[:n, rates.col_e] = T * model.cv
+        f = grid.on_grid(y[:n, :D] * s)
+        y[:n, D], y[:n, D + 1] = f["velocity_x"], f["velocity_y"]
+        y[:n, rates.col_e] = f["temperature"] * model.cv  # sets the state: the one place that knows its columns
         return y, model, rates
 
     return factory
@@ -52,38 +52,13 @@ def stretch_to_density(grid: GridReference, x, y):
     return x_new, y_new
 
 
-def particles_and_images(rates, y, t):
-    """Positions, velocities and temperatures of every point a smooth-particle average sees: the particles, the
-    fixed wall particles and the mirror images with the values their wall rule gives them [book 4.6, 5.10]."""
-    m = rates.m
-    D = m.dim
-    x = rates.positions(y, t)
-    v = y[:, D:2 * D]
-    T = (m.gamma - 1.0) * y[:, rates.col_e]
-    if rates.ghosts is None:
-        return x, v, T
-    return np.concatenate([x, rates.ghosts.build(x, t)]), rates.ghosts.velocity(v), rates.ghosts.temperature(T)
-
-
-def average_at(points, rates, X, values):
-    """f0 (mesh) average [book 4.6] of `values` carried by points X (from `particles_and_images`) at `points`."""
-    from spam.interpolation import to_grid
-    from spam.kernels import KERNELS, Kernel
-
-    m = rates.m
-    b = m.boundaries
-    k = Kernel(next(name for name, code in KERNELS.items() if code == m.kernel), m.dim, m.h)
-    lower = np.where(b.periodic, b.lower, b.lower - 3.0 * m.h)
-    upper = np.where(b.periodic, b.upper, b.upper + 3.0 * m.h)
-    return to_grid(points, X, values, k, lower=lower, upper=upper, periodic=b.periodic)[0]
-
-
-def spam_on_grid(rates, y, t, grid: GridReference, scale: float):
-    """SPAM (vx, vy, T) f0-averaged onto the grid's nodes, images and wall particles included."""
-    X, V, T = particles_and_images(rates, y, t)
+def spam_on_grid(sampler, grid: GridReference, scale: float):
+    """SPAM (vx, vy, T) f0-averaged onto the grid's nodes, images and wall particles included: `sampler` is the
+    run's `Result.on_grid` (or a `spam.interpolation.ParticleSampler` of a stored state), `scale` the book length
+    of one of the run's."""
     gx, gy = grid.nodes()
-    points = np.column_stack([gx.ravel(), gy.ravel()]) / scale
-    return [average_at(points, rates, X, f).reshape(gx.shape) for f in (V[:, 0], V[:, 1], T)]
+    f = sampler(np.column_stack([gx.ravel(), gy.ravel()]) / scale)
+    return [f[name].reshape(gx.shape) for name in ("velocity_x", "velocity_y", "temperature")]
 
 
 def compare_fields(spam_fields, grid: GridReference) -> dict:

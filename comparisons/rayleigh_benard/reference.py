@@ -37,19 +37,12 @@ class GridReference:
         rho, vx, vy, e, _ = self.model.split(self.state)
         return vx, vy, e
 
-    def sample(self, points):
-        """Bilinear (vx, vy, T) at points (book units) [used to start particles from the grid state]."""
-        from scipy.interpolate import RegularGridInterpolator
+    def on_grid(self, points) -> dict:
+        """The grid's bilinear {velocity_x, velocity_y, temperature} at points (book units) [used to start
+        particles from the grid state]."""
+        from continuum.fd.solver import node_sampler
 
-        g = self.model.grid
-        xs = g.lower[0] + g.dx * np.arange(g.nx + 1)
-        ys = g.lower[1] + g.dy * np.arange(g.ny + 1)
-        pts = np.column_stack([np.clip(points[:, 1], ys[0], ys[-1]), np.clip(points[:, 0], xs[0], xs[-1])])
-        out = []
-        for f in self.fields():
-            f = np.concatenate([f, f[:, :1]], axis=1) if g.periodic else f
-            out.append(RegularGridInterpolator((ys, xs), f)(pts))
-        return out
+        return node_sampler(self.model, self.state)(points)
 
     @property
     def ke_per_mass(self) -> float:
@@ -110,9 +103,8 @@ def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = Non
     result = solver.run(scene, out_dir=None, progress=progress)
     final = {k: float(v) for k, v in result.final.items() if isinstance(v, (int, float, bool))}
     final["mass"] = float(result.series["mass"][-1])
-    ref = GridReference(sides, nx, ny, model, result.state, np.asarray(result.series["time"]),
-                        np.asarray(result.series["kinetic_energy"]), final, result.wall_seconds,
-                        converged_reference(sides))
+    ref = GridReference(sides, nx, ny, model, result.state, *result.curve("kinetic_energy"), final,
+                        result.wall_seconds, converged_reference(sides))
     if cache is not None:
         write_cache(ref, cache)
     return ref

@@ -122,9 +122,10 @@ def run_spam(case: Case, grid: GridReference, options: Options = Options(), out_
     result = solver.run(scene, out_dir=out_dir, progress=progress, state_factory=factory)
     scale = H0 / (scene.domain.upper[1] - scene.domain.lower[1])
     s = result.series
-    t_b = np.asarray(s["time"]) * scale
-    ke = np.asarray(s["kinetic_energy"]) / s["mass"][-1] * M0
-    fields = spam_on_grid(result.rates, result.state, s["time"][-1], grid, scale)
+    time, kinetic = result.curve("kinetic_energy")
+    t_b = time * scale
+    ke = kinetic / s["mass"][-1] * M0
+    fields = spam_on_grid(result.on_grid, grid, scale)
     # the rest state's wall heat W kappa Delta T / H, kappa = rho c_v D_T, unit mean density, c_v = 1, W = 2 H
     rest_heat = 2.0 * scene.effects.heat_conduction.D_T * grid.final.get("delta_T", 1.0)
     row = {
@@ -134,7 +135,7 @@ def run_spam(case: Case, grid: GridReference, options: Options = Options(), out_
         "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": options.dt,
         **kinetic_energy_measures(t_b, ke, grid, options.start),
         **compare_fields(fields, grid),
-        **moment_errors(result.rates, result.state, s["time"][-1]),
+        **moment_errors(result.rates, result.state, time[-1]),
         **wall_measures(s, t_b >= 0.8 * t_b[-1], rest_heat),
         "wall_seconds": result.wall_seconds,
         "particle_updates_per_second": result.counters["particle_updates_per_second"],
@@ -292,6 +293,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
     from comparisons.report import write_csv
     from spam.core.jsonio import nan_for_null, write_json
     from spam.diagnostics import moment_errors
+    from spam.interpolation import ParticleSampler
     from spam.solver import initial_state
 
     out = Path(out)
@@ -303,7 +305,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         _, _, rates = initial_state(scene)
         H = scene.domain.upper[1] - scene.domain.lower[1]
         t = float(state["time"])
-        row.update(compare_fields(spam_on_grid(rates, state["y"], t, grid, H0 / H), grid))
+        row.update(compare_fields(spam_on_grid(ParticleSampler(rates, state["y"], t), grid, H0 / H), grid))
         row.update(moment_errors(rates, state["y"], t))
         row["rescored_with"] = code_version()
         echo(f"{label}: velocity_l2 {row['velocity_l2']:.4g}, temperature_l2 {row['temperature_l2']:.4g}, "

@@ -167,7 +167,7 @@ def _eigen_start(flow, scene, y, model, rates, which: int, size_of):
     y[:, 0] = x + xi
     phase = np.exp(1j * k * y[:, 0])
     y[:, D] = (v[1] * phase).real
-    y[:, rates.col_e] = (T0 + (v[2] * phase).real) * model.cv
+    y[:, rates.col_e] = (T0 + (v[2] * phase).real) * model.cv  # sets the state's internal energy column
     return v
 
 
@@ -179,7 +179,7 @@ def _entropy_amplitude(scene, y, model, rates, k):
     """|mode| of the entropy per unit mass s = c_v ln T - ln rho: the entropy mode alone (sound is isentropic to
     first order, so a sound wave the start excites does not enter)."""
     f = rates.evaluate(y, 0.0)
-    T = (model.gamma - 1.0) * y[: model.n_mobile, rates.col_e]
+    T = f["T"][: model.n_mobile]
     entropy = model.cv * np.log(T) - np.log(f["rho"])
     return abs(mode_amplitude(entropy - entropy.mean(), f["x"][:, 0], k))
 
@@ -266,7 +266,7 @@ def rest_state_start(flow, scene, y, model, rates):
 def rest_state_measure(flow, run) -> dict:
     scene, model, rates, y, series = run.scene, run.model, run.rates, run.y, run.series
     n, D, H = model.n_mobile, model.dim, _height(scene)
-    T = (model.gamma - 1.0) * y[:n, rates.col_e]
+    T = rates.evaluate(y, run.t)["T"][:n]
     Tb, Tt = scene.initial.temperature
     deviation = np.sqrt(np.mean((T - (Tb + (Tt - Tb) * y[:n, 1] / H)) ** 2)) / abs(Tb - Tt)
     speed = float(np.sqrt((y[:n, D:2 * D] ** 2).sum(axis=1)).max())

@@ -55,6 +55,16 @@ class Grid:
         y = self.lower[1] + self.dy * np.arange(self.ny + 1)
         return np.meshgrid(x, y)
 
+    def interpolate(self, node_field: np.ndarray, points) -> np.ndarray:
+        """Bilinear values of a nodal field at points (n x 2); points beyond the box are moved onto its edge."""
+        from scipy.interpolate import RegularGridInterpolator
+
+        xs = self.lower[0] + self.dx * np.arange(self.nx + 1)
+        ys = self.lower[1] + self.dy * np.arange(self.ny + 1)
+        pts = np.column_stack([np.clip(points[:, 1], ys[0], ys[-1]), np.clip(points[:, 0], xs[0], xs[-1])])
+        f = np.concatenate([node_field, node_field[:, :1]], axis=1) if self.periodic else node_field
+        return RegularGridInterpolator((ys, xs), f)(pts)
+
     def zone_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
         """(x, y) of every zone centre, each of zone_shape."""
         x = self.lower[0] + self.dx * (np.arange(self.nx) + 0.5)

@@ -158,6 +158,17 @@ def superadiabatic_nusselt(nu_raw: float, nums: dict) -> float:
     return (nu_raw * dT - dT_ad) / (dT - dT_ad) if dT != dT_ad else float("nan")
 
 
+def node_sampler(model, y):
+    """points -> {velocity_x, velocity_y, temperature}: the grid's bilinear interpolation of the state y."""
+    _, vx, vy, e, _ = model.split(y)
+
+    def sample(points) -> dict:
+        return {"velocity_x": model.grid.interpolate(vx, points), "velocity_y": model.grid.interpolate(vy, points),
+                "temperature": model.grid.interpolate(e, points)}
+
+    return sample
+
+
 def run(scene, out_dir=None, progress=True, state=None) -> Result:
     """Integrate the scene to t_end or to the steady state; `state` (a state vector) overrides the initial state.
 
@@ -219,6 +230,7 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     result.final = _final(result, nums, detector, clock, model, dt)
     result.state = clock["y"]
     result.model = model
+    result.sampler = node_sampler(model, clock["y"])
     if result.out_dir is not None:
         from continuum.fd.plots import plot_fields
 

@@ -11,6 +11,7 @@ import pytest
 from comparisons import rayleigh_benard as rb
 from comparisons.convergence import observed_order, verdict
 from comparisons.rayleigh_benard import sweep
+from spam.interpolation import ParticleSampler
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +53,7 @@ def test_start_from_grid_reproduces_the_grid_fields(grid):
         scene = rb.spam_scene(N, 3.0)
         y, model, rates = rb.from_grid(grid)(scene)
         scale = rb.H0 / scene.domain.upper[1]
-        errors.append(rb.compare_fields(rb.spam_on_grid(rates, y, 0.0, grid, scale), grid))
+        errors.append(rb.compare_fields(rb.spam_on_grid(ParticleSampler(rates, y, 0.0), grid, scale), grid))
         rho = rates.evaluate(y, 0.0)["rho"][:model.n_mobile]
         x = y[:model.n_mobile, :2] * scale
         interior = (x[:, 1] > 10) & (x[:, 1] < 40) & (x[:, 0] > 10) & (x[:, 0] < 90)
@@ -161,11 +162,12 @@ def test_average_uses_the_runs_weight_function():
     reach = []
     for h in (3.0, 2.0):
         y, model, rates = initial_state(rb.spam_scene(1250, h))
-        X, V, T = rb.particles_and_images(rates, y, 0.0)
+        sampler = ParticleSampler(rates, y, 0.0)
+        X = sampler.sources()[0]
         i = int(np.argmin(np.hypot(X[:, 0] - 25.5, X[:, 1] - 12.5)))
         f = np.zeros(X.shape[0])
         f[i] = 1.0
-        reach.append(rb.average_at(X[i:i + 1] + [2.5, 0.0], rates, X, f)[0])
-        linear = rb.average_at(np.array([[20.3, 11.1], [30.7, 14.2]]), rates, X, X[:, 0] + 2 * X[:, 1])
+        reach.append(sampler.average(X[i:i + 1] + [2.5, 0.0], f)[0])
+        linear = sampler.average(np.array([[20.3, 11.1], [30.7, 14.2]]), X[:, 0] + 2 * X[:, 1])
         assert linear == pytest.approx([20.3 + 22.2, 30.7 + 28.4], rel=5e-4)
     assert reach[0] > 1e-3 and reach[1] == 0.0

@@ -82,7 +82,8 @@ def test_energy_budget_closes(walls):
 def test_image_temperature_floor(floor):
     """A dynamic mirror images fluid hotter than twice the wall temperature below zero (2 T_wall - T); the wall
     key T_floor keeps every image at or above the floor, and leaves the other images as they were."""
-    from comparisons.rayleigh_benard import particles_and_images, spam_scene
+    from comparisons.rayleigh_benard import spam_scene
+    from spam.interpolation import particles_and_images
 
     scene = spam_scene(450, 3.0, "dynamic", T_floor=floor)
     y, model, rates = solver.initial_state(scene)

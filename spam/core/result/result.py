@@ -82,6 +82,7 @@ class Result:
         self.status = "running"
         self.wall_seconds = 0.0
         self.counters: dict = {}
+        self.sampler = None  # points -> {field name: values} of the final state, attached by the solver
         if self.out_dir is not None:
             (self.out_dir / "fields").mkdir(parents=True, exist_ok=True)
 
@@ -92,6 +93,21 @@ class Result:
 
     def array(self, name: str) -> np.ndarray:
         return np.asarray(self.series[name])
+
+    def curve(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """The series `name` against time, as (time, values) arrays."""
+        if name == "time" or name not in self.series:
+            there = ", ".join(sorted(k for k in self.series if k != "time")) or "none"
+            raise KeyError(f"no series {name!r} in this {self.solver} result; its series are: {there}")
+        return np.asarray(self.series["time"]), np.asarray(self.series[name])
+
+    # -- fields -------------------------------------------------------------------------------
+    def on_grid(self, points) -> dict:
+        """The final fields at `points` (n x dim, the scene's coordinates) as {name: values}, sampled the
+        solver's own way: SPAM by its kernel average over particles and images, the grid by its interpolation."""
+        if self.sampler is None:
+            raise ValueError(f"this {self.solver} result carries no field sampler")
+        return self.sampler(np.asarray(points, dtype=float))
 
     # -- snapshots ----------------------------------------------------------------------------
     def snapshot(self, step: int, time: float, mesh=None, arrays: dict | None = None, tag: str | None = None):
