@@ -14,8 +14,10 @@ from comparisons.figures import FIGURES
 from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads, json_file, memory_size,
                                  not_applicable, output_folder, positive_float, positive_int, threads)
 from comparisons.outputs import Staged
+from comparisons.rayleigh_benard.scaling import SIDES
 from comparisons.solvers import SOLVERS
-from comparisons.verify.flows import FLOWS, WALL_RULES
+from comparisons.verify.flows import FLOWS
+from comparisons.walls import WALLS
 from spam.integrators import INTEGRATORS
 from spam.remedies import REMEDIES, remedy_settings
 
@@ -334,12 +336,12 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--sweep", choices=["N", "h", "joint"],
                    help="N: N = 1250, 5000, 20000 at h/dx = 3; h: h/dx = 2, 2.5, 3, 4 at N = 5000; joint: N as in "
                         "the N sweep with h/dx = 3 (N/5000)^(1/4), neighbours ~ N^(1/2) (default N)")
-    c.add_argument("--walls", nargs="+", choices=["dynamic", "static", "fixed"],
+    c.add_argument("--walls", nargs="+", choices=list(WALLS),
                    help="wall treatments of book Fig. 5.11 (default dynamic)")
     c.add_argument("--remedy", nargs="+", type=remedy,
                    help=f"rayleigh-benard: particle schemes against particle noise, {', '.join(REMEDIES)}, or "
                         f"several joined by '+' (spam/remedies.py; default book)")
-    c.add_argument("--sides", choices=["rigid", "periodic"],
+    c.add_argument("--sides", choices=list(SIDES),
                    help="side boundaries, the same for SPAM and grid (default rigid: no-slip insulated)")
     c.add_argument("--start-from", choices=["grid", "rest"],
                    help="particles start from the grid's steady state (default) or from the book's initial rolls")
@@ -378,7 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
                         f"default book recommended)")
     v.add_argument("--paths", nargs="+", choices=["fixed", "joint"], default=["fixed", "joint"],
                    help="fixed h/dx = 3, or the joint limit h/dx = 3 (n/n_first)^(1/3) (default both)")
-    v.add_argument("--walls", nargs="+", choices=list(WALL_RULES), default=None,
+    v.add_argument("--walls", nargs="+", choices=list(WALLS), default=None,
                    help="wall rules of the wall flows (default all: dynamic static fixed)")
     v.add_argument("--quick", action="store_true", help="coarse resolutions (n = 16, 24, 32 or 12, 18, 24), what CI runs")
     v.add_argument("--out", metavar="DIR", help="output folder (default runs/verify, runs/verify-quick)")

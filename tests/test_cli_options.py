@@ -12,6 +12,7 @@ BAD = {
     "h-dx zero": (["compare", "rayleigh-benard", "--h-dx", "0"], "--h-dx", "0"),
     "t-end negative": (["compare", "rayleigh-benard", "--t-end", "-1"], "--t-end", "-1"),
     "dx zero": (["compare", "tension", "--dx", "0"], "--dx", "0"),
+    "the old --h for h/dx": (["compare", "tension", "--h", "3"], "--h-dx", "--h"),
     "dx negative": (["compare", "penetration", "--dx", "-1"], "--dx", "-1"),
     "threads negative": (["compare", "rayleigh-benard", "--threads", "-1"], "--threads", "-1"),
     "threads beyond the cores": (["run", "book-1.9-molecular-dynamics", "--threads", "99"], "--threads", "99"),

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import math
 
+from comparisons.walls import wall_choice
 from spam.core.result.provenance import REPO
 
 SCENES = REPO / "data" / "scenes"
-WALLS = ("dynamic", "static", "fixed")
 SIDES = ("rigid", "periodic")
 H0 = 50.0  # height of the book's 100 x 50 box
 M0 = 5000.0  # its mass (unit density)
@@ -47,13 +47,12 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
     from comparisons.solvers import load_scene
     from spam.remedies import remedy_changes
 
-    if walls not in WALLS:
-        raise ValueError(f"walls = {walls!r}: expected one of {', '.join(WALLS)}")
+    choice = wall_choice(walls)
     if sides not in SIDES:
         raise ValueError(f"sides = {sides!r}: expected one of {', '.join(SIDES)}")
     n = box_height(N)
     s = n / H0
-    base = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{walls}.toml")
+    base = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{choice.word}.toml")
     changes = {"domain.upper": [2.0 * n, float(n)], "initial.counts": [2 * n, n], "resolution.h": h_dx,
                "effects.viscosity.nu": base.effects.viscosity.nu * s,
                "effects.heat_conduction.D_T": base.effects.heat_conduction.D_T * s,

@@ -23,8 +23,7 @@ import numpy as np
 
 SCENES = Path(__file__).resolve().parents[2] / "data" / "scenes"
 
-#: the wall rules every wall flow is run with (book 5.10, Fig. 5.11)
-WALL_RULES = ("dynamic", "static", "fixed")
+from comparisons.walls import WALLS, wall_choice
 
 
 def linear_modes(k: float, rho0: float, T0: float, gamma: float, nu: float, D_T: float) -> np.ndarray:
@@ -93,22 +92,8 @@ class Flow:
         if self.gravity_scaled:
             changes["effects.gravity.g"] = [v / s for v in base.effects.gravity.g]
         if walls and walls != "periodic":
-            changes.update(wall_changes(walls, base))
+            changes.update(wall_choice(walls).changes(base.material.eos == "ideal_gas"))
         return base.replace({**changes, **remedy_changes(remedy, base.effects.keys())})
-
-
-def wall_changes(rule: str, base) -> dict:
-    """The changes that give the y walls of `base` the wall rule: dynamic or static mirrors, or fixed particles."""
-    gas = base.material.eos == "ideal_gas"
-    if rule not in WALL_RULES:
-        raise ValueError(f"walls = {rule!r}: expected one of {', '.join(WALL_RULES)}")
-    velocity = "dynamic" if rule == "dynamic" else "static"
-    out = {"boundaries.y": "fixed"} if rule == "fixed" else {}
-    for side in ("y_lower", "y_upper"):
-        out[f"boundaries.{side}.velocity"] = velocity
-        if gas:
-            out[f"boundaries.{side}.temperature"] = "dynamic" if rule == "dynamic" else "static"
-    return out
 
 
 @dataclass
@@ -289,11 +274,11 @@ FLOWS = {flow.name: flow for flow in (
          ("effects.viscosity.nu", "effects.heat_conduction.D_T", "time.t_end"), (32, 48, 64), (16, 24, 32),
          sound_wave_start, sound_wave_measure, amplitude=1e-3),
     Flow("couette", "verify-couette", 24, ("effects.viscosity.nu", "time.t_end"), (24, 36, 48), (12, 18, 24),
-         on_profile(couette_profile), couette_measure, walls=WALL_RULES, amplitude=0.05, scaled_axes=(1,)),
+         on_profile(couette_profile), couette_measure, walls=WALLS, amplitude=0.05, scaled_axes=(1,)),
     Flow("poiseuille", "verify-poiseuille", 24, ("effects.viscosity.nu", "time.t_end"), (24, 36, 48), (12, 18, 24),
-         on_profile(poiseuille_profile), poiseuille_measure, walls=WALL_RULES, amplitude=0.05, scaled_axes=(1,),
+         on_profile(poiseuille_profile), poiseuille_measure, walls=WALLS, amplitude=0.05, scaled_axes=(1,),
          gravity_scaled=True),
     Flow("rest-state", "verify-rest-state", 25, ("effects.viscosity.nu", "effects.heat_conduction.D_T", "time.t_end"),
-         (25, 37, 50), (12, 18, 25), rest_state_start, rest_state_measure, walls=WALL_RULES, amplitude=0.0,
+         (25, 37, 50), (12, 18, 25), rest_state_start, rest_state_measure, walls=WALLS, amplitude=0.0,
          gravity_scaled=True),
 )}

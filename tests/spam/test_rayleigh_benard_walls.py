@@ -13,6 +13,7 @@ import pytest
 
 from spam import solver
 from comparisons.solvers import load_scene
+from comparisons.walls import WALLS
 from tests.conftest import SCENES
 
 G = 0.02
@@ -58,7 +59,7 @@ def test_fixed_wall_particles_hold_their_place_and_values():
     assert result.resolution["N"] == 5000
 
 
-@pytest.mark.parametrize("walls", ["dynamic", "static", "fixed"])
+@pytest.mark.parametrize("walls", WALLS)
 def test_energy_budget_closes(walls):
     """Total energy (kinetic + internal + gravitational) changes by the heat and work of the walls [book 5.10]:
     sampled every step over 8 time units, the account closes to the trapezoid rule's error, below 3e-3 of the
