@@ -292,7 +292,9 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     if threshold and problem == "penetration":
         report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, out / "threshold", echo)
         write_json(out / "comparison.json", report)
-    plots(out, problem, rows, curves)
+    from comparisons.figures.solids import comparison_plot
+
+    comparison_plot(out, problem, rows, curves, PROBLEMS[problem].quantities[0])
     show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))
                                                       or k in PROBLEMS[problem].quantities]
     echo(markdown_table(rows, list(dict.fromkeys(show))))
@@ -380,27 +382,3 @@ def fits(rows: list[dict], problem: str) -> list[dict]:
                             "verdict": f"{problem} {q} (SPAM - FE) at dx = {dx:g} against h/dx: " +
                             ", ".join(f"{h:g}: {d:+.4g}" for h, d in at)})
     return out
-
-
-def plots(out: Path, problem: str, rows: list[dict], curves: dict):
-    """The response curves of every run on one plot, and the error against wall time."""
-    from comparisons.figures.plot import plt, save
-
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
-    for tag, c in curves.items():
-        if not c:  # a run that blew up has no curve
-            continue
-        if problem == "tension":
-            a.plot(c["strain"], c["stress"], label=tag)
-        else:
-            a.plot(c["time"], c["ball_vy"], label=tag)
-    a.set(xlabel="strain" if problem == "tension" else "time",
-          ylabel="centre-section stress" if problem == "tension" else "ball v_y", title=problem)
-    a.legend()
-    q = PROBLEMS[problem].quantities[0]
-    pts = [(r["wall_s"], abs(r.get(f"{q}_diff", np.nan)), r["resolution"]) for r in rows if r["method"] == "spam"]
-    for w, e, label in pts:
-        b.loglog([w], [max(e, 1e-12)], "o")
-        b.annotate(label, (w, max(e, 1e-12)))
-    b.set(xlabel="wall time [s]", ylabel=f"|{q} SPAM - FE|", title="error against cost")
-    save(fig, out / f"compare-{problem}.png")

@@ -27,13 +27,14 @@ def save(fig, path, rows=None, tight: bool = True, dpi: int = DPI):
         write_csv(path.with_suffix(".csv"), rows)
 
 
-def curves(path, lines: dict, xlabel: str, ylabel: str, title: str = "", rows=None, marks=None, log: bool = False,
+def curves(path, lines: dict, xlabel: str, ylabel: str, title: str = "", rows=None, marks=None, log=False,
            size=(6, 4), legend=None):
-    """Lines {label: (x, y) or (x, y, style)} on one axis (log: a logarithmic y axis), reference values
-    {label: value} as dotted horizontal lines; saved with `save`."""
+    """Lines {label: (x, y) or (x, y, style)} on one axis (log: True or "y" a logarithmic y axis, "xy" both),
+    reference values {label: value} as dotted horizontal lines; saved with `save`."""
     fig, ax = plt.subplots(figsize=size)
+    draw = {False: ax.plot, True: ax.semilogy, "y": ax.semilogy, "xy": ax.loglog}[log]
     for label, (x, y, *style) in lines.items():
-        (ax.semilogy if log else ax.plot)(x, y, *style, label=label)
+        draw(x, y, *style, label=label)
     for label, value in (marks or {}).items():
         ax.axhline(value, color="k", ls=":", lw=1, label=label)
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)

@@ -1,4 +1,5 @@
-"""Book Figures 5.10, 5.11 and 5.12: SPAM Rayleigh-Benard with static and dynamic mirrors against the grid.
+"""Book Figures 5.10, 5.11 and 5.12: SPAM Rayleigh-Benard with static and dynamic mirrors against the grid, and
+the plots of `spamcv compare rayleigh-benard` (KE histories, work-precision, convergence).
 
 Figs. 5.10 and 5.12 come from one comparison run (static and dynamic mirrors from the book's initial rolls, and the
 grid), kept in OUT/runs and reused by the other figure; Fig. 5.11 draws the boundary constructions from the very
@@ -13,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from comparisons import rayleigh_benard as rb
-from comparisons.figures.plot import plt, save
+from comparisons.figures.plot import curves, plt, save
 from comparisons.report import book_entry, write_csv
 from spam.core.jsonio import nan_for_null
 from spam.core.result import read_result
@@ -33,27 +34,58 @@ def book_runs(out: Path, quick: bool) -> tuple[dict, Path]:
         have = {r["walls"] for r in report["rows"] if r["solver"] == "spam" and r["N"] == rb.rb_n(N)}
         if report["t_book"] == t_book and report["start"] == "rest" and have >= set(MIRRORS):
             return report, target
-    return rb.compare([(N, 3.0)], MIRRORS, "rigid", "rest", 0.2, t_book, 100, target), target
+    return rb.compare(rb.cases_of([(N, 3.0)], MIRRORS), rb.Options("rigid", "rest", 0.2, t_book), 100, target), target
 
 
 def _spam_rows(report):
     return {r["walls"]: r for r in report["rows"] if r["solver"] == "spam"}
 
 
+def ke_histories(path, grid_history, grid_label: str, histories: dict, title: str, t_end=None):
+    """Kinetic-energy histories in book units, (t, KE) of the grid (thick, black) and {label: (t, KE)} of the
+    SPAM runs, with the CSV behind them [the style of book Fig. 5.12]."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.plot(*grid_history, "k-", lw=2, label=grid_label)
+    rows = [{"source": "grid", "t_book": t, "ke_book": k} for t, k in zip(*grid_history)]
+    for label, (times, ke) in histories.items():
+        ax.plot(times, ke, lw=1.2, label=label)
+        rows += [{"source": label, "t_book": t, "ke_book": k} for t, k in zip(times, ke)]
+    if t_end is not None:
+        ax.set_xlim(0, t_end)
+    ax.set(xlabel="time (book units, H = 50)", ylabel="kinetic energy (book units, M = 5000)", title=title)
+    ax.legend(fontsize=7)
+    save(fig, path, rows)
+
+
+def comparison_plots(out: Path, histories: dict, grid, rows: list[dict], wp: list[dict]):
+    """The plots of a Rayleigh-Benard comparison in `out`: ke_history.png (Fig. 5.12 style, with its CSV),
+    work_precision.png (error against wall time) and convergence.png (each error against N; their numbers are in
+    work_precision.csv and rows.csv)."""
+    ke_histories(out / "ke_history.png", (grid.time, grid.ke_history_book), f"grid {grid.nx} x {grid.ny}", histories,
+                 "Rayleigh-Benard kinetic energy, SPAM and grid (book Fig. 5.12)")
+    costs = {}
+    for solver, marker, name in (("spam", "o", "SPAM"), ("fd", "s", "finite differences")):
+        pts = [(r["wall_seconds"], r["ke_error"]) for r in wp if r["solver"] == solver and r["ke_error"] > 0]
+        if pts:
+            costs[name] = (*zip(*pts), marker)
+    curves(out / "work_precision.png", costs, "wall seconds", "|KE / KE_converged - 1|",
+           "What accuracy costs: work-precision", log="xy", size=(6, 4.2))
+    errors = {}
+    for measure in ("ke_error", "velocity_l2", "temperature_l2"):
+        pts = sorted((r["N"], abs(r[measure])) for r in rows if r["solver"] == "spam" and r[measure] == r[measure])
+        if pts:
+            errors[measure] = (*zip(*pts), "o-")
+    curves(out / "convergence.png", errors, "N", "error against the grid", log="xy", size=(6, 4.2))
+
+
 def figure_5_12(out: Path, quick: bool) -> list[dict]:
     """Kinetic-energy histories of the grid and of SPAM with static and dynamic mirrors [book 5.10, Fig. 5.12]."""
     report, _ = book_runs(out, quick)
-    fig, ax = plt.subplots(figsize=(7, 4.2))
     g = report["grid"]["history"]
-    ax.plot(g["t_book"], g["ke_book"], "k-", lw=2, label=f"grid {report['grid']['nx']} x {report['grid']['ny']}")
-    rows = [{"source": "grid", "t_book": t, "ke_book": k} for t, k in zip(g["t_book"], g["ke_book"])]
-    for label, h in report["histories"].items():
-        ax.plot(h["t_book"], h["ke_book"], lw=1.2, label=label)
-        rows += [{"source": label, "t_book": t, "ke_book": k} for t, k in zip(h["t_book"], h["ke_book"])]
-    ax.set_xlim(0, report["t_book"])
-    ax.set(xlabel="time", ylabel="kinetic energy", title="Book Fig. 5.12: Rayleigh-Benard kinetic energy, Ra = 40 000")
-    ax.legend(fontsize=8)
-    save(fig, out / "fig5.12-kinetic-energy.png", rows)
+    ke_histories(out / "fig5.12-kinetic-energy.png", (g["t_book"], g["ke_book"]),
+                 f"grid {report['grid']['nx']} x {report['grid']['ny']}",
+                 {label: (h["t_book"], h["ke_book"]) for label, h in report["histories"].items()},
+                 "Book Fig. 5.12: Rayleigh-Benard kinetic energy, Ra = 40 000", t_end=report["t_book"])
     spam = _spam_rows(report)
     ke_grid = report["grid"]["ke_book"]
     apart = abs(spam["static"]["ke_book"] - spam["dynamic"]["ke_book"]) / ke_grid
@@ -103,6 +135,7 @@ def figure_5_11(out: Path, quick: bool) -> list[dict]:
     """The boundary constructions [book Fig. 5.11]: fixed wall particles, static mirror (images carry the wall
     temperature and v = 0) and dynamic mirror ((T, v)_image = 2 (T, v)_wall - (T, v)_particle), drawn from the
     solver's own images for a hot bottom wall, with the f0-interpolated wall temperature of each."""
+    from spam.interpolation import ParticleSampler
     from spam.solver import initial_state
 
     T_wall = 1.5
@@ -112,7 +145,8 @@ def figure_5_11(out: Path, quick: bool) -> list[dict]:
         scene = rb.spam_scene(450, 3.0, walls, "periodic")
         y, model, rates = initial_state(scene)
         n = model.n_mobile
-        X, V, TT = rb.particles_and_images(rates, y, 0.0)
+        sampler = ParticleSampler(rates, y, 0.0)
+        X, V, TT = sampler.sources()
         kind = np.array(["particle"] * n + ["wall particle"] * model.frozen + ["image"] * (X.shape[0] - y.shape[0]))
         near = X[:, 1] < 4.5
         kk = kind[near]
@@ -127,7 +161,7 @@ def figure_5_11(out: Path, quick: bool) -> list[dict]:
         ax.set(xlim=(0, 12), ylim=(-6.5, 4.5), title=f"{walls}", xlabel="x")
         ax.legend(fontsize=7, loc="upper right")
         wall = np.column_stack([np.linspace(1, 11, 11), np.zeros(11)])
-        T_on_wall = rb.average_at(wall, rates, X, TT)
+        T_on_wall = sampler.average(wall, TT)
         error = float(np.max(np.abs(T_on_wall - T_wall)))
         entries.append(book_entry(f"{walls}: largest error of the interpolated wall T (book: exact for the dynamic mirror)",
                                   0.0, error))

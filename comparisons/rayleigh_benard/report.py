@@ -1,15 +1,13 @@
-"""The comparison's tables and plots: the row columns, the work-precision table, the observed orders of each
-error measure along each line of runs, and the figures (the Fig. 5.12 style KE histories, work-precision,
-convergence)."""
+"""The comparison's tables: the row columns, the work-precision table and the observed orders of each error measure
+along each line of runs (its plots are `comparisons.figures.rayleigh_benard:comparison_plots`)."""
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 from comparisons.convergence import observed_order, verdict
 from comparisons.rayleigh_benard.reference import GridReference
-from comparisons.rayleigh_benard.scaling import M0, joint_h
+from comparisons.rayleigh_benard.scaling import joint_h
 
 COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book",
            "steps", "dt",
@@ -70,49 +68,3 @@ def fits(rows: list[dict]) -> list[dict]:
                         "statement": verdict(f"{measure} ({label}, {walls})", fit).replace(
                             "in N^(1/2)", "in h/dx" if kind == "h" else "in N^(1/2)")})
     return out
-
-
-def plots(out: Path, histories: dict, grid: GridReference, rows: list[dict], wp: list[dict]):
-    """ke_history.png (Fig. 5.12 style), work_precision.png and convergence.png in out."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    ax.plot(grid.time, grid.ke_history_book, "k-", lw=2, label=f"grid {grid.nx} x {grid.ny}")
-    for label, (t, ke) in histories.items():
-        ax.plot(t, ke, lw=1, label=label)
-    ax.set_xlabel("time (book units, H = 50)")
-    ax.set_ylabel("kinetic energy (book units, M = 5000)")
-    ax.set_title("Rayleigh-Benard kinetic energy, SPAM and grid (book Fig. 5.12)")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "ke_history.png", dpi=120)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    for solver, marker in (("spam", "o"), ("fd", "s")):
-        pts = [(r["wall_seconds"], r["ke_error"]) for r in wp if r["solver"] == solver and r["ke_error"] > 0]
-        if pts:
-            ax.loglog(*zip(*pts), marker, label={"spam": "SPAM", "fd": "finite differences"}[solver])
-    ax.set_xlabel("wall seconds")
-    ax.set_ylabel("|KE / KE_converged - 1|")
-    ax.set_title("What accuracy costs: work-precision")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "work_precision.png", dpi=120)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    spam = [r for r in rows if r["solver"] == "spam"]
-    for measure in ("ke_error", "velocity_l2", "temperature_l2"):
-        pts = sorted((r["N"], abs(r[measure])) for r in spam if r[measure] == r[measure])
-        if pts:
-            ax.loglog(*zip(*pts), "o-", label=measure)
-    ax.set_xlabel("N")
-    ax.set_ylabel("error against the grid")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "convergence.png", dpi=120)
-    plt.close(fig)

@@ -5,7 +5,6 @@ run that blew up, the whole comparison written after every run, and the walk ove
 from __future__ import annotations
 
 import json
-import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,7 +14,7 @@ import numpy as np
 from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kinetic_energy_measures, spam_on_grid, \
     wall_measures
 from comparisons.rayleigh_benard.reference import GridReference, grid_reference
-from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, plots, work_precision
+from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, work_precision
 from comparisons.rayleigh_benard.scaling import H0, M0, box_height, joint_h, rb_n, spam_scene
 from spam.core.result import read_result, scene_name
 from spam.core.result.provenance import code_version
@@ -182,7 +181,7 @@ def grid_row(grid: GridReference) -> dict:
 
 class Comparison:
     """The comparison as it grows: the rows, KE histories and run folders, written to `out` (and `json_path`)
-    after every run so that Ctrl-C keeps what is finished."""
+    with the plots after every run, so that Ctrl-C keeps what is finished."""
 
     def __init__(self, out: Path, grid: GridReference, options: Options, json_path=None):
         from spam.core.result import provenance
@@ -215,11 +214,10 @@ class Comparison:
         write_json(out / "comparison.json", self.report)
         if self.json_path:
             write_json(self.json_path, self.report)
-        for label, (t, ke) in self.histories.items():
-            write_csv(out / f"ke_history-{re.sub(r'[^A-Za-z0-9.]+', '-', label).strip('-')}.csv",
-                      [{"t_book": a, "ke_book": b} for a, b in zip(t, ke)])
         if any(r["solver"] == "spam" for r in rows):
-            plots(out, self.histories, self.grid, rows, self.report["work_precision"])
+            from comparisons.figures.rayleigh_benard import comparison_plots
+
+            comparison_plots(out, self.histories, self.grid, rows, self.report["work_precision"])
 
     def print(self, echo=print):
         from comparisons.report import markdown_table
