@@ -61,7 +61,8 @@ def fits(rows: list[dict]) -> list[dict]:
     out = []
     for (kind, walls, start, fixed), members in _lines_of_runs([r for r in rows if r["solver"] == "spam"]).items():
         x = [math.sqrt(m["N"]) if kind != "h" else m["h_dx"] for m in members]
-        label = {"N": f"N sweep at h/dx = {fixed:g}", "h": f"h sweep at N = {fixed}", "joint": "joint N, h path"}[kind]
+        label = f"N sweep at h/dx = {fixed:g}" if kind == "N" else f"h sweep at N = {fixed}" if kind == "h" else \
+            "joint N, h path"
         for measure in ("ke_error", "ke_field_error", "velocity_l2", "temperature_l2"):
             fit = observed_order(x, [m[measure] for m in members])
             out.append({"sweep": f"{label}, {walls}, from {start}", "measure": measure, **fit,

@@ -171,3 +171,15 @@ def test_average_uses_the_runs_weight_function():
         linear = sampler.average(np.array([[20.3, 11.1], [30.7, 14.2]]), X[:, 0] + 2 * X[:, 1])
         assert linear == pytest.approx([20.3 + 22.2, 30.7 + 28.4], rel=5e-4)
     assert reach[0] > 1e-3 and reach[1] == 0.0
+
+
+def test_fits_report_the_joint_path():
+    """Runs on the joint path get their own observed order (a joint sweep once crashed building the labels of
+    the other two kinds)."""
+    from comparisons.rayleigh_benard import fits, joint_h
+
+    rows = [{"solver": "spam", "walls": "dynamic", "start": "grid", "N": N, "h_dx": joint_h(N), "ke_error": e,
+             "ke_field_error": e, "velocity_l2": e, "temperature_l2": e}
+            for N, e in ((1250, 0.4), (5000, 0.2), (20000, 0.1))]
+    joint = [f for f in fits(rows) if f["sweep"].startswith("joint") and f["measure"] == "velocity_l2"]
+    assert len(joint) == 1 and abs(joint[0]["order"] - 1.0) < 1e-9
