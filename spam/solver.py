@@ -16,6 +16,7 @@ from spam.core.scene.schema import Key, SceneError, Table, non_negative, positiv
 from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import check_effects, effect_schemas
 from spam.integrators import INTEGRATORS
+from spam.interpolation import ParticleSampler
 from spam.kernels import KERNELS
 from spam.limits import check_limits
 from spam.projectile import SCHEMA as PROJECTILE
@@ -229,6 +230,7 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
                        "particle_updates": updates,
                        "particle_updates_per_second": updates / max(result.wall_seconds, 1e-12)}
     result.state, result.model, result.rates = clock["y"], model, rates
+    result.sampler = ParticleSampler(rates, clock["y"], clock["t"])
     result.write()
     return result
 

@@ -23,8 +23,7 @@ import numpy as np
 
 SCENES = Path(__file__).resolve().parents[2] / "data" / "scenes"
 
-#: the wall rules every wall flow is run with (book 5.10, Fig. 5.11)
-WALL_RULES = ("dynamic", "static", "fixed")
+from comparisons.walls import WALLS, wall_choice
 
 
 def linear_modes(k: float, rho0: float, T0: float, gamma: float, nu: float, D_T: float) -> np.ndarray:
@@ -71,46 +70,30 @@ class Flow:
 
     def scene(self, n: int, h_dx: float, remedy: str = "book", walls: str | None = None):
         """The flow's scene at lattice size n with h/dx, the named particle scheme and wall rule."""
-        from spam.remedies import remedy_overrides
+        from spam.remedies import remedy_changes
         from comparisons.solvers import load_scene
 
-        path = SCENES / f"{self.scene_name}.toml"
-        base = load_scene(path)
+        base = load_scene(SCENES / f"{self.scene_name}.toml")
         s = n / self.n0
-        overrides = [f"resolution.h={h_dx}", "output.snapshots=0",
-                     f"scene.name={self.name}-n{n}-h{h_dx:g}-{remedy}" + (f"-{walls}" if walls else "")]
         upper = list(base.domain.upper)
         counts = list(base.initial.counts)
         for a in self.scaled_axes:
             upper[a] *= s
             counts[a] = int(round(counts[a] * s))
-        overrides += [f"domain.upper={upper}", f"initial.counts={counts}"]
+        changes = {"resolution.h": h_dx, "output.snapshots": 0,
+                   "scene.name": f"{self.name}-n{n}-h{h_dx:g}-{remedy}" + (f"-{walls}" if walls else ""),
+                   "domain.upper": upper, "initial.counts": counts}
         for key in self.scale:
             section, *parts = key.split(".")
             value = getattr(base, section)
             for part in parts:
                 value = value[part]
-            overrides.append(f"{key}={value * s}")
+            changes[key] = value * s
         if self.gravity_scaled:
-            g = [v / s for v in base.effects.gravity.g]
-            overrides.append(f"effects.gravity.g={g}")
-        overrides += wall_overrides(walls, base) if walls and walls != "periodic" else []
-        overrides += remedy_overrides(remedy, base.effects.keys())
-        return load_scene(path, overrides)
-
-
-def wall_overrides(rule: str, base) -> list[str]:
-    """Overrides that give the y walls of `base` the wall rule: dynamic or static mirrors, or fixed particles."""
-    gas = base.material.eos == "ideal_gas"
-    if rule not in WALL_RULES:
-        raise ValueError(f"walls = {rule!r}: expected one of {', '.join(WALL_RULES)}")
-    velocity = "dynamic" if rule == "dynamic" else "static"
-    out = ["boundaries.y=fixed"] if rule == "fixed" else []
-    for side in ("y_lower", "y_upper"):
-        out.append(f"boundaries.{side}.velocity={velocity}")
-        if gas:
-            out.append(f"boundaries.{side}.temperature={'dynamic' if rule == 'dynamic' else 'static'}")
-    return out
+            changes["effects.gravity.g"] = [v / s for v in base.effects.gravity.g]
+        if walls and walls != "periodic":
+            changes.update(wall_choice(walls).changes(base.material.eos == "ideal_gas"))
+        return base.replace({**changes, **remedy_changes(remedy, base.effects.keys())})
 
 
 @dataclass
@@ -169,7 +152,7 @@ def _eigen_start(flow, scene, y, model, rates, which: int, size_of):
     y[:, 0] = x + xi
     phase = np.exp(1j * k * y[:, 0])
     y[:, D] = (v[1] * phase).real
-    y[:, rates.col_e] = (T0 + (v[2] * phase).real) * model.cv
+    y[:, rates.col_e] = (T0 + (v[2] * phase).real) * model.cv  # sets the state's internal energy column
     return v
 
 
@@ -181,7 +164,7 @@ def _entropy_amplitude(scene, y, model, rates, k):
     """|mode| of the entropy per unit mass s = c_v ln T - ln rho: the entropy mode alone (sound is isentropic to
     first order, so a sound wave the start excites does not enter)."""
     f = rates.evaluate(y, 0.0)
-    T = (model.gamma - 1.0) * y[: model.n_mobile, rates.col_e]
+    T = f["T"][: model.n_mobile]
     entropy = model.cv * np.log(T) - np.log(f["rho"])
     return abs(mode_amplitude(entropy - entropy.mean(), f["x"][:, 0], k))
 
@@ -268,7 +251,7 @@ def rest_state_start(flow, scene, y, model, rates):
 def rest_state_measure(flow, run) -> dict:
     scene, model, rates, y, series = run.scene, run.model, run.rates, run.y, run.series
     n, D, H = model.n_mobile, model.dim, _height(scene)
-    T = (model.gamma - 1.0) * y[:n, rates.col_e]
+    T = rates.evaluate(y, run.t)["T"][:n]
     Tb, Tt = scene.initial.temperature
     deviation = np.sqrt(np.mean((T - (Tb + (Tt - Tb) * y[:n, 1] / H)) ** 2)) / abs(Tb - Tt)
     speed = float(np.sqrt((y[:n, D:2 * D] ** 2).sum(axis=1)).max())
@@ -291,11 +274,11 @@ FLOWS = {flow.name: flow for flow in (
          ("effects.viscosity.nu", "effects.heat_conduction.D_T", "time.t_end"), (32, 48, 64), (16, 24, 32),
          sound_wave_start, sound_wave_measure, amplitude=1e-3),
     Flow("couette", "verify-couette", 24, ("effects.viscosity.nu", "time.t_end"), (24, 36, 48), (12, 18, 24),
-         on_profile(couette_profile), couette_measure, walls=WALL_RULES, amplitude=0.05, scaled_axes=(1,)),
+         on_profile(couette_profile), couette_measure, walls=WALLS, amplitude=0.05, scaled_axes=(1,)),
     Flow("poiseuille", "verify-poiseuille", 24, ("effects.viscosity.nu", "time.t_end"), (24, 36, 48), (12, 18, 24),
-         on_profile(poiseuille_profile), poiseuille_measure, walls=WALL_RULES, amplitude=0.05, scaled_axes=(1,),
+         on_profile(poiseuille_profile), poiseuille_measure, walls=WALLS, amplitude=0.05, scaled_axes=(1,),
          gravity_scaled=True),
     Flow("rest-state", "verify-rest-state", 25, ("effects.viscosity.nu", "effects.heat_conduction.D_T", "time.t_end"),
-         (25, 37, 50), (12, 18, 25), rest_state_start, rest_state_measure, walls=WALL_RULES, amplitude=0.0,
+         (25, 37, 50), (12, 18, 25), rest_state_start, rest_state_measure, walls=WALLS, amplitude=0.0,
          gravity_scaled=True),
 )}

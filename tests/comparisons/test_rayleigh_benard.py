@@ -9,6 +9,9 @@ import numpy as np
 import pytest
 
 from comparisons import rayleigh_benard as rb
+from comparisons.convergence import observed_order, verdict
+from comparisons.rayleigh_benard import sweep
+from spam.interpolation import ParticleSampler
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +53,7 @@ def test_start_from_grid_reproduces_the_grid_fields(grid):
         scene = rb.spam_scene(N, 3.0)
         y, model, rates = rb.from_grid(grid)(scene)
         scale = rb.H0 / scene.domain.upper[1]
-        errors.append(rb.compare_fields(rb.spam_on_grid(rates, y, 0.0, grid, scale), grid))
+        errors.append(rb.compare_fields(rb.spam_on_grid(ParticleSampler(rates, y, 0.0), grid, scale), grid))
         rho = rates.evaluate(y, 0.0)["rho"][:model.n_mobile]
         x = y[:model.n_mobile, :2] * scale
         interior = (x[:, 1] > 10) & (x[:, 1] < 40) & (x[:, 0] > 10) & (x[:, 0] < 90)
@@ -63,18 +66,18 @@ def test_start_from_grid_reproduces_the_grid_fields(grid):
 
 def test_observed_order_and_floor():
     x = np.array([25.0, 50.0, 100.0, 200.0])
-    fit = rb.observed_order(x, 3.0 * x ** -2.0)
+    fit = observed_order(x, 3.0 * x ** -2.0)
     assert fit["order"] == pytest.approx(2.0, abs=1e-12) and fit["order_sigma"] < 1e-10 and fit["converges"]
-    floored = rb.observed_order(x, 0.02 + 50.0 * x ** -1.5)
+    floored = observed_order(x, 0.02 + 50.0 * x ** -1.5)
     assert floored["floor"] == pytest.approx(0.02, rel=1e-6) and floored["order_with_floor"] == pytest.approx(1.5)
-    flat = rb.observed_order(x[:3], [0.3, 0.31, 0.29])
+    flat = observed_order(x[:3], [0.3, 0.31, 0.29])
     assert not flat["converges"]
-    constant = rb.observed_order(x[:3], 0.0042 * x[:3] ** -1e-9)  # p = 1e-9 +- 1e-16 is no order
+    constant = observed_order(x[:3], 0.0042 * x[:3] ** -1e-9)  # p = 1e-9 +- 1e-16 is no order
     assert not constant["converges"]
-    assert "does not converge" in rb.verdict("ke", flat)
-    assert "too few" in rb.verdict("ke", rb.observed_order(x[:2], [0.2, 0.1]))
-    crossing = rb.observed_order(x[:3], [-0.9, -0.2, 0.15])
-    assert crossing["crosses_zero"] and not crossing["converges"] and "sign" in rb.verdict("ke", crossing)
+    assert "does not converge" in verdict("ke", flat)
+    assert "too few" in verdict("ke", observed_order(x[:2], [0.2, 0.1]))
+    crossing = observed_order(x[:3], [-0.9, -0.2, 0.15])
+    assert crossing["crosses_zero"] and not crossing["converges"] and "sign" in verdict("ke", crossing)
 
 
 def test_predicted_cost_grows_like_n_to_the_three_halves():
@@ -89,13 +92,11 @@ def test_coarse_comparison(tmp_path, grid):
     ceiling, and close their energy budget to 5 %; the rows carry
     every column in CSV and JSON."""
     runs = [(450, 3.0), (1250, 3.0)]
-    cache = tmp_path / "cache"
-    cache.mkdir()
-    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
-             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
-    report = rb.compare(runs, ("static", "dynamic"), "rigid", "rest", 0.2, 200.0, 100, tmp_path, progress=False,
+    rb.write_cache(grid, tmp_path / "cache")
+    options = rb.Options("rigid", "rest", 0.2, 200.0)
+    report = rb.compare(rb.cases_of(runs, ("static", "dynamic")), options, 100, tmp_path, progress=False,
                         echo=lambda *_: None)
-    big = rb.run_spam(5000, 3.0, grid, "dynamic", "rest", 0.2, 200.0, progress=False)["row"]
+    big = rb.run_spam(rb.Case(5000, 3.0, "dynamic"), grid, options, progress=False)["row"]
     spam = [r for r in report["rows"] if r["solver"] == "spam"]
     assert len(spam) == 4
     dynamic = sorted((r for r in spam if r["walls"] == "dynamic"), key=lambda r: r["N"]) + [big]
@@ -122,11 +123,8 @@ def test_coarse_comparison(tmp_path, grid):
 
 def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
     """Ctrl-C during the second run: the first run's row is already in rows.csv and comparison.json."""
-    cache = tmp_path / "cache"
-    cache.mkdir()
-    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
-             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
-    real = rb.run_spam
+    rb.write_cache(grid, tmp_path / "cache")
+    real = sweep.run_spam
     calls = []
 
     def interrupted(*args, **kwargs):
@@ -135,9 +133,9 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
             raise KeyboardInterrupt
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(rb, "run_spam", interrupted)
+    monkeypatch.setattr(sweep, "run_spam", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        rb.compare([(450, 3.0), (1250, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 20.0, 100, tmp_path,
+        rb.compare(rb.cases_of([(450, 3.0), (1250, 3.0)]), rb.Options(t_book=20.0), 100, tmp_path,
                    progress=False, echo=lambda *_: None)
     rows = list(csv.DictReader((tmp_path / "rows.csv").read_text().splitlines()))
     assert [r["solver"] for r in rows] == ["fd", "spam"] and rows[1]["N"] == "450"
@@ -148,15 +146,11 @@ def test_a_sweep_that_would_not_end_is_refused_before_its_runs(tmp_path, grid, m
     """At the measured speed the predicted cost of each run is checked before the first one starts."""
     from spam.core.scene import SceneError
 
-    cache = tmp_path / "cache"
-    cache.mkdir()
-    np.savez(cache / f"grid-rigid-100x50-{rb.code_version()}.npz", state=grid.state, time=grid.time,
-             kinetic=grid.kinetic, final=json.dumps(grid.final), wall_seconds=grid.wall_seconds)
-    monkeypatch.setattr(rb, "measure_throughput", lambda *a, **k: 1.0)  # one particle-update per second
-    monkeypatch.setattr(rb, "run_spam", lambda *a, **k: pytest.fail("a run started"))
+    rb.write_cache(grid, tmp_path / "cache")
+    monkeypatch.setattr(sweep, "measure_throughput", lambda *a, **k: 1.0)  # one particle-update per second
+    monkeypatch.setattr(sweep, "run_spam", lambda *a, **k: pytest.fail("a run started"))
     with pytest.raises(SceneError, match="days"):
-        rb.compare([(450, 3.0)], ("dynamic",), "rigid", "grid", 0.2, 1000.0, 100, tmp_path, progress=False,
-                   echo=lambda *_: None)
+        rb.compare(rb.cases_of([(450, 3.0)]), rb.Options(), 100, tmp_path, progress=False, echo=lambda *_: None)
 
 
 def test_average_uses_the_runs_weight_function():
@@ -168,12 +162,13 @@ def test_average_uses_the_runs_weight_function():
     reach = []
     for h in (3.0, 2.0):
         y, model, rates = initial_state(rb.spam_scene(1250, h))
-        X, V, T = rb.particles_and_images(rates, y, 0.0)
+        sampler = ParticleSampler(rates, y, 0.0)
+        X = sampler.sources()[0]
         i = int(np.argmin(np.hypot(X[:, 0] - 25.5, X[:, 1] - 12.5)))
         f = np.zeros(X.shape[0])
         f[i] = 1.0
-        reach.append(rb.average_at(X[i:i + 1] + [2.5, 0.0], rates, X, f)[0])
-        linear = rb.average_at(np.array([[20.3, 11.1], [30.7, 14.2]]), rates, X, X[:, 0] + 2 * X[:, 1])
+        reach.append(sampler.average(X[i:i + 1] + [2.5, 0.0], f)[0])
+        linear = sampler.average(np.array([[20.3, 11.1], [30.7, 14.2]]), X[:, 0] + 2 * X[:, 1])
         assert linear == pytest.approx([20.3 + 22.2, 30.7 + 28.4], rel=5e-4)
     assert reach[0] > 1e-3 and reach[1] == 0.0
 

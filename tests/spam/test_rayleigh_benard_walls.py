@@ -13,13 +13,14 @@ import pytest
 
 from spam import solver
 from comparisons.solvers import load_scene
+from comparisons.walls import WALLS
 from tests.conftest import SCENES
 
 G = 0.02
 
 
 def _rates_at_rest(kind):
-    scene = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{kind}.toml", ["initial.velocity_amplitude=0.0"])
+    scene = load_scene(SCENES / f"book-5.10-rayleigh-benard-spam-{kind}.toml", {"initial.velocity_amplitude": 0.0})
     y, _, rates = solver.initial_state(scene)
     dy = rates(y, 0.0)
     return y[:, 1], dy[:, 2:4], dy[:, 4]
@@ -45,7 +46,7 @@ def test_static_mirror_disturbs_the_wall_rows():
 def test_fixed_wall_particles_hold_their_place_and_values():
     """Fig. 5.11's fixed boundary particles: 2 h deep layers (6 rows at h = 3) below and above the fluid, at rest,
     at the wall temperature, never moved by the integrator."""
-    scene = load_scene(SCENES / "book-5.10-rayleigh-benard-spam-fixed.toml", ["time.t_end=0", "time.steps=4"])
+    scene = load_scene(SCENES / "book-5.10-rayleigh-benard-spam-fixed.toml", {"time.t_end": 0, "time.steps": 4})
     result = solver.run(scene, progress=False)
     model, y = result.model, result.state
     assert model.frozen == 2 * 6 * 100 and model.n_mobile == 5000
@@ -58,7 +59,7 @@ def test_fixed_wall_particles_hold_their_place_and_values():
     assert result.resolution["N"] == 5000
 
 
-@pytest.mark.parametrize("walls", ["dynamic", "static", "fixed"])
+@pytest.mark.parametrize("walls", WALLS)
 def test_energy_budget_closes(walls):
     """Total energy (kinetic + internal + gravitational) changes by the heat and work of the walls [book 5.10]:
     sampled every step over 8 time units, the account closes to the trapezoid rule's error, below 3e-3 of the
@@ -69,8 +70,7 @@ def test_energy_budget_closes(walls):
     residual = []
     for dt in (0.2, 0.1):
         base = spam_scene(450, 3.0, walls)
-        scene = load_scene(base.path, [*base.overrides, "time.t_end=0", f"time.steps={int(8 / dt)}",
-                                       "output.every=1", f"time.dt={dt}"])
+        scene = base.replace({"time.t_end": 0, "time.steps": int(8 / dt), "output.every": 1, "time.dt": dt})
         budget = energy_budget(solver.run(scene, progress=False).series)
         residual.append(abs(budget["residual"]))
         assert budget["heat_y_lower"] > 0 > budget["heat_y_upper"]
@@ -83,7 +83,8 @@ def test_energy_budget_closes(walls):
 def test_image_temperature_floor(floor):
     """A dynamic mirror images fluid hotter than twice the wall temperature below zero (2 T_wall - T); the wall
     key T_floor keeps every image at or above the floor, and leaves the other images as they were."""
-    from comparisons.rayleigh_benard import particles_and_images, spam_scene
+    from comparisons.rayleigh_benard import spam_scene
+    from spam.interpolation import particles_and_images
 
     scene = spam_scene(450, 3.0, "dynamic", T_floor=floor)
     y, model, rates = solver.initial_state(scene)
