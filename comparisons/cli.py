@@ -251,6 +251,7 @@ MAX_MEMORY = ("refuse scenes whose estimated state (particles, fields, neighbour
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The command line: one sub-parser per subcommand, each built by its own function below."""
     from spam.core.result import code_version
 
     p = Parser(
@@ -260,7 +261,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--version", action="version", version=f"spamcv {code_version()}")
     sub = p.add_subparsers(dest="command", required=True)
+    for add in (_run, _scene, _bench, _compare, _verify, _reproduce, _stability):
+        add(sub)
+    return p
 
+
+def _run(sub) -> None:
+    """`spamcv run`: one scene with its solver."""
     r = sub.add_parser("run", help="run one scene file with its solver",
                        description="Run SCENE.toml with the solver it names; write DIR/result.json and field files.")
     r.add_argument("scene", nargs="?", help="scene file (TOML) or the name of one in data/scenes/, for example "
@@ -277,6 +284,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=cmd_run)
 
+
+def _scene(sub) -> None:
+    """`spamcv scene`: validate a scene, or list a solver's keys."""
     s = sub.add_parser("scene", help="validate a scene and print it, or list a solver's keys",
                        description="Validate SCENE.toml (with overrides) and print the typed values, "
                                    "or with --keys SOLVER list every key that solver accepts.")
@@ -287,6 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"list the keys of a solver: {', '.join(SOLVERS)} (without SCENE)")
     s.set_defaults(func=cmd_scene)
 
+
+def _bench(sub) -> None:
+    """`spamcv bench`: throughput benchmarks."""
     b = sub.add_parser("bench", help="throughput benchmarks (particle-updates/s, pairs/s, C ratio)",
                        description="Measure SPAM throughput on 2D lattices with h = 3 spacings, against a plain C "
                                    "loop compiled here with -O3, on 1 and 2 threads.")
@@ -300,6 +313,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", metavar="PATH", help="also write the rows as JSON")
     b.set_defaults(func=cmd_bench)
 
+
+def _compare(sub) -> None:
+    """`spamcv compare`: SPAM against a continuum solver on one problem."""
     c = sub.add_parser("compare", help="SPAM against a continuum solver on one problem: error tables, orders, cost",
                        description="rayleigh-benard: run the grid (finite-difference) reference and SPAM at a list "
                                    "of N and h/dx on the book 5.10 problem (book scaling: unit spacing, H = "
@@ -332,6 +348,20 @@ def build_parser() -> argparse.ArgumentParser:
                         "effects.artificial_stress=false")
     c.add_argument("--threshold", action="store_const", const=True,
                    help="penetration: also bisect each method's perforation threshold speed on [0.25, 1]")
+    _rayleigh_benard_options(c)
+    c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
+    c.add_argument("--overwrite", action="store_true", help=OVERWRITE)
+    c.add_argument("--max-memory", type=memory_size, dest="max_memory", metavar="SIZE", help=MAX_MEMORY)
+    c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
+    c.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
+    c.add_argument("--rescore", action="store_true",
+                   help="re-evaluate the errors of the finished runs in --out with the current code (no new runs)")
+    c.add_argument("--quiet", action="store_true", help="no progress bars")
+    c.set_defaults(func=cmd_compare)
+
+
+def _rayleigh_benard_options(c) -> None:
+    """The options of `compare rayleigh-benard`: the sweep, the particle scheme, the start and the grid."""
     c.add_argument("--N", type=positive_int, nargs="+", help="particle numbers (default: those of the sweep)")
     c.add_argument("--sweep", choices=["N", "h", "joint"],
                    help="N: N = 1250, 5000, 20000 at h/dx = 3; h: h/dx = 2, 2.5, 3, 4 at N = 5000; joint: N as in "
@@ -357,16 +387,10 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--quick", action="store_true",
                    help="rayleigh-benard: N = 450 and 1250 for 100 book time units; tension/penetration: dx = 2 and "
                         "1 (tension t_load 500); about a minute each")
-    c.add_argument("--out", metavar="DIR", help="output folder (default runs/compare-<problem>)")
-    c.add_argument("--overwrite", action="store_true", help=OVERWRITE)
-    c.add_argument("--max-memory", type=memory_size, dest="max_memory", metavar="SIZE", help=MAX_MEMORY)
-    c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
-    c.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
-    c.add_argument("--rescore", action="store_true",
-                   help="re-evaluate the errors of the finished runs in --out with the current code (no new runs)")
-    c.add_argument("--quiet", action="store_true", help="no progress bars")
-    c.set_defaults(func=cmd_compare)
 
+
+def _verify(sub) -> None:
+    """`spamcv verify`: the verification flows of the SPAM fluid."""
     v = sub.add_parser("verify", help="verification flows of the SPAM fluid: errors, observed orders, cost",
                        description="Run the SPAM fluid on flows with known solutions (decaying shear wave, heat "
                                    "mode, sound wave, Couette and Poiseuille flow for every wall rule, the conducting "
@@ -388,6 +412,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--quiet", action="store_true", help="no progress bar")
     v.set_defaults(func=cmd_verify)
 
+
+def _reproduce(sub) -> None:
+    """`spamcv reproduce`: a book figure."""
     f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
                        description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "
                                    "every quantity compared with the book as {name, book, ours, relative_difference}.")
@@ -401,16 +428,19 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--list", action="store_true", help="list the figures")
     f.set_defaults(func=cmd_reproduce)
 
+
+def _stability(sub) -> None:
+    """`spamcv stability`: the hard cases in one table."""
     s = sub.add_parser("stability", help="the hard cases of chapters 6-8: stable or not, conservation, cost",
                        description="Run the lattice-stability (book 6.11), tensile-instability (8.3), free-expansion "
-                                   "(7.8, 8.4) and Lyapunov (1.9, 6.8) cases; print one row per run (verdict beside "
+                                   "(7.8, 8.4), Lyapunov (1.9, 6.8), long-run energy drift, fast MD (9.11) and FE "
+                                   "(9.10) penetration cases; print one row per run (verdict beside "
                                    "the book's, time reached / asked, energy and momentum errors, dt, wall time, the "
                                    "measure behind the verdict) and write DIR/stability.csv and DIR/stability.json.")
-    s.add_argument("--quick", action="store_true", help="the short CI variants (about a minute)")
+    s.add_argument("--quick", action="store_true", help="the short CI variants (a few minutes)")
     s.add_argument("--out", metavar="DIR", help="output folder (default runs/stability, runs/stability-quick)")
     s.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
     s.set_defaults(func=cmd_stability)
-    return p
 
 
 def main(argv=None) -> int:

@@ -167,13 +167,7 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         resolution["kernel"] = scene.resolution.kernel
     result = Result(solver_name, scene, out_dir, resolution=resolution)
     clock = {"t": 0.0, "y": y}
-    first = 0
-    if resume:
-        first, saved = result.restore(out_dir)
-        clock["t"], clock["y"] = float(saved["time"]), saved["y"]
-        for name in CARRIED:
-            if name in saved:
-                setattr(rates, name, saved[name] if saved[name].ndim else float(saved[name]))
+    first = restore(result, rates, clock, out_dir) if resume else 0
     twin = None
     if "lyapunov" in scene.diagnostics:  # a second trajectory with its own right-hand side [book 6.8]
         _, twin_model, twin_rates = state_factory(scene)
@@ -200,21 +194,8 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         return {"y": clock["y"].copy(), "time": clock["t"]}
 
     def save(n, tag, st):
-        import meshio
-
-        f = rates.evaluate(st["y"], st["time"])
-        D = model.dim
-        points = np.zeros((model.n, 3))
-        points[:, :D] = f["x"]
-        data = {"velocity": np.pad(f["v"], ((0, 0), (0, 3 - D))), "internal_energy": f["e"]}
-        data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P"), ("temperature", "T"))
-                     if key in f})
-        if "stress" in f:  # the full stress (solids, viscous fluids) and the plastic strain [book 9.7]
-            data.update({f"stress_{'xyz'[a]}{'xyz'[b]}": f["stress"][:, a, b] for a in range(D) for b in range(a, D)})
-        if "plastic_strain" in f:
-            data["plastic_strain"] = f["plastic_strain"]
-        mesh = meshio.Mesh(points, [("vertex", np.arange(model.n).reshape(-1, 1))], point_data=data)
-        result.snapshot(n, st["time"], mesh=mesh, arrays={"x": f["x"], "v": f["v"], "y": st["y"]}, tag=tag)
+        mesh, arrays = particle_mesh(rates, model, st["y"], st["time"])
+        result.snapshot(n, st["time"], mesh=mesh, arrays=arrays, tag=tag)
 
     out = scene.output
     run_steps(result, Stepper(advance, observe, lambda: health(clock["fields"]), state, save,
@@ -224,15 +205,50 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
     result.final = {k: v[-1] for k, v in result.series.items()}
     if twin is not None:
         result.final["lyapunov"] = twin.summary()
-    evaluations = rates.calls["forces"]
-    updates = evaluations * model.n_mobile  # the fluid's updates; fixed wall particles are overhead
-    result.counters = {"passes": dict(rates.calls), "allocated": sorted(rates.allocated),
-                       "particle_updates": updates,
-                       "particle_updates_per_second": updates / max(result.wall_seconds, 1e-12)}
+    result.counters = counters(rates, model, result.wall_seconds)
     result.state, result.model, result.rates = clock["y"], model, rates
     result.sampler = ParticleSampler(rates, clock["y"], clock["t"])
     result.write()
     return result
+
+
+def restore(result, rates, clock, out_dir) -> int:
+    """Continue from the checkpoint in out_dir: the state, the time and what the right-hand side carries between
+    steps; returns the step to continue after."""
+    first, saved = result.restore(out_dir)
+    clock["t"], clock["y"] = float(saved["time"]), saved["y"]
+    for name in CARRIED:
+        if name in saved:
+            setattr(rates, name, saved[name] if saved[name].ndim else float(saved[name]))
+    return first
+
+
+def particle_mesh(rates, model, y, t):
+    """The particles at state y as a meshio vertex mesh with their fields (velocity, energy, density, pressure,
+    temperature, stress, plastic strain), and the arrays of the snapshot's npz."""
+    import meshio
+
+    f = rates.evaluate(y, t)
+    D = model.dim
+    points = np.zeros((model.n, 3))
+    points[:, :D] = f["x"]
+    data = {"velocity": np.pad(f["v"], ((0, 0), (0, 3 - D))), "internal_energy": f["e"]}
+    data.update({name: f[key] for name, key in (("density", "rho"), ("pressure", "P"), ("temperature", "T"))
+                 if key in f})
+    if "stress" in f:  # the full stress (solids, viscous fluids) and the plastic strain [book 9.7]
+        data.update({f"stress_{'xyz'[a]}{'xyz'[b]}": f["stress"][:, a, b] for a in range(D) for b in range(a, D)})
+    if "plastic_strain" in f:
+        data["plastic_strain"] = f["plastic_strain"]
+    mesh = meshio.Mesh(points, [("vertex", np.arange(model.n).reshape(-1, 1))], point_data=data)
+    return mesh, {"x": f["x"], "v": f["v"], "y": y}
+
+
+def counters(rates, model, wall_seconds: float) -> dict:
+    """The passes run, the fields allocated, and the throughput: the fluid's particle-updates (fixed wall
+    particles are overhead) per second."""
+    updates = rates.calls["forces"] * model.n_mobile
+    return {"passes": dict(rates.calls), "allocated": sorted(rates.allocated), "particle_updates": updates,
+            "particle_updates_per_second": updates / max(wall_seconds, 1e-12)}
 
 
 def table(result) -> list[dict]:
