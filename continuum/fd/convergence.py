@@ -12,7 +12,6 @@ import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
 from continuum.fd import solver
-from continuum.fd.model import BUDGET
 from spam.core.scene import load_scene
 
 QUANTITIES = ("kinetic_energy", "nusselt_mean", "nusselt_superadiabatic")

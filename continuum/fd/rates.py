@@ -14,7 +14,6 @@ nodes are held at v = 0 and either held at their temperature (conducting) or ins
 from __future__ import annotations
 
 import numba
-import numpy as np
 
 #: rows of the zone work array
 SXX, SXY, SYY, QX, QY, WORK, VXX, VXY, VYX, VYY, TX, TY = range(12)
