@@ -292,7 +292,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     if threshold and problem == "penetration":
         report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, out / "threshold", echo)
         write_json(out / "comparison.json", report)
-    from comparisons.figures.solids import comparison_plot
+    from comparisons.figures.comparison_plots import comparison_plot
 
     comparison_plot(out, problem, rows, curves, PROBLEMS[problem].quantities[0])
     show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))

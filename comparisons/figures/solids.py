@@ -257,23 +257,3 @@ def figure_9_10(out: Path, quick: bool) -> list[dict]:
     return [book_entry(f"{r['run']}: perforated (book: a typical penetration)", 1.0,
                        float(r["outcome"] == "perforation"), f"ours: {r['outcome']}, ball v_y {r['ball_vy_end']:.3f}")
             for r in rows]
-
-
-def comparison_plot(out: Path, problem: str, rows: list[dict], curves: dict, quantity: str):
-    """compare-<problem>.png of `spamcv compare tension|penetration`: the response curves of every run on one
-    plot (stress against strain, or the ball's v_y against time), and the SPAM - FE difference of `quantity`
-    against wall time (the numbers are in rows.csv)."""
-    x, y = ("strain", "stress") if problem == "tension" else ("time", "ball_vy")
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
-    for tag, c in curves.items():
-        if c:  # a run that blew up has no curve
-            a.plot(c[x], c[y], label=tag)
-    a.set(xlabel=x, ylabel="centre-section stress" if problem == "tension" else "ball v_y", title=problem)
-    a.legend()
-    for r in rows:
-        if r["method"] == "spam":
-            e = max(abs(r.get(f"{quantity}_diff", np.nan)), 1e-12)
-            b.loglog([r["wall_s"]], [e], "o")
-            b.annotate(r["resolution"], (r["wall_s"], e))
-    b.set(xlabel="wall time [s]", ylabel=f"|{quantity} SPAM - FE|", title="error against cost")
-    save(fig, out / f"compare-{problem}.png")

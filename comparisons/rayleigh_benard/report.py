@@ -1,5 +1,5 @@
 """The comparison's tables: the row columns, the work-precision table and the observed orders of each error measure
-along each line of runs (its plots are `comparisons.figures.rayleigh_benard:comparison_plots`)."""
+along each line of runs (its plots are `comparisons.figures.comparison_plots:comparison_plots`)."""
 
 from __future__ import annotations
 

@@ -215,7 +215,7 @@ class Comparison:
         if self.json_path:
             write_json(self.json_path, self.report)
         if any(r["solver"] == "spam" for r in rows):
-            from comparisons.figures.rayleigh_benard import comparison_plots
+            from comparisons.figures.comparison_plots import comparison_plots
 
             comparison_plots(out, self.histories, self.grid, rows, self.report["work_precision"])
 
