@@ -23,12 +23,33 @@ def from_grid(grid: GridReference):
         n, D = model.n_mobile, model.dim
         x = y[:n, :D] * s
         y[:n, 0], y[:n, 1] = (c / s for c in stretch_to_density(grid, x[:, 0], x[:, 1]))
-        f = grid.on_grid(y[:n, :D] * s)
-        y[:n, D], y[:n, D + 1] = f["velocity_x"], f["velocity_y"]
-        y[:n, rates.col_e] = f["temperature"] * model.cv  # sets the state: the one place that knows its columns
-        return y, model, rates
+        return grid_values_on(y, rates, grid, s), model, rates
 
     return factory
+
+
+def grid_values_on(y, rates, grid: GridReference, scale: float) -> np.ndarray:
+    """A copy of state `y` whose particles carry the grid's velocity and temperature at their positions (`scale`
+    the book length of one of the run's); the positions and every other column unchanged."""
+    m = rates.m
+    n, D = m.n_mobile, m.dim
+    y = y.copy()
+    f = grid.on_grid(y[:n, :D] * scale)
+    y[:n, D], y[:n, D + 1] = f["velocity_x"], f["velocity_y"]
+    y[:n, rates.col_e] = f["temperature"] * m.cv  # sets the state: the one place that knows its columns
+    return y
+
+
+def sampling_floor(rates, y, t: float, grid: GridReference, scale: float) -> dict:
+    """The field errors of the measure itself on this arrangement: the grid's own fields put on the particles
+    (`grid_values_on`), then averaged back onto the nodes by the same f0 average, images included. What is left
+    is the smoothing error of the kernel at this h (of order (kh)^2) and the arrangement's sampling noise: the
+    smallest velocity, temperature and smoothed-KE errors that any SPAM dynamics can show on these particles."""
+    from spam.interpolation import ParticleSampler
+
+    ideal = ParticleSampler(rates, grid_values_on(y, rates, grid, scale), t)
+    errors = compare_fields(spam_on_grid(ideal, grid, scale), grid)
+    return {f"{name}_floor": errors[name] for name in ("velocity_l2", "temperature_l2", "ke_field_error")}
 
 
 def stretch_to_density(grid: GridReference, x, y):

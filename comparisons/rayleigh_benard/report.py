@@ -12,14 +12,15 @@ from comparisons.rayleigh_benard.scaling import joint_h
 COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book",
            "steps", "dt",
            "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
-           "ke_history_difference", "velocity_l2", "temperature_l2", "nusselt_bottom", "nusselt_top",
-           "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
-           "zeroth_moment", "first_moment", "wall_seconds", "particle_updates_per_second", "git")
+           "ke_history_difference", "velocity_l2", "temperature_l2", "velocity_l2_floor", "temperature_l2_floor",
+           "ke_field_error_floor", "nusselt_bottom", "nusselt_top", "energy_change", "heat_in", "heat_out",
+           "gravity_work", "wall_work", "budget_residual", "mass_drift", "zeroth_moment", "first_moment",
+           "wall_seconds", "particle_updates_per_second", "git")
 #: the columns printed on screen
 SHOWN = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book",
          "ke_error", "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2",
-         "temperature_l2", "nusselt_bottom", "nusselt_top", "budget_residual", "zeroth_moment", "first_moment",
-         "wall_seconds", "particle_updates_per_second")
+         "temperature_l2", "velocity_l2_floor", "nusselt_bottom", "nusselt_top", "budget_residual", "zeroth_moment",
+         "first_moment", "wall_seconds", "particle_updates_per_second")
 
 
 def work_precision(rows: list[dict], grid: GridReference) -> list[dict]:

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kinetic_energy_measures, spam_on_grid, \
-    wall_measures
+from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kinetic_energy_measures, sampling_floor, \
+    spam_on_grid, wall_measures
 from comparisons.rayleigh_benard.reference import GridReference, grid_reference
 from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, work_precision
 from comparisons.rayleigh_benard.scaling import H0, M0, box_height, joint_h, rb_n, spam_scene
@@ -134,6 +134,7 @@ def run_spam(case: Case, grid: GridReference, options: Options = Options(), out_
         "t_book": float(t_b[-1]), "steps": result.resolution["steps"], "dt": options.dt,
         **kinetic_energy_measures(t_b, ke, grid, options.start),
         **compare_fields(fields, grid),
+        **sampling_floor(result.rates, result.state, time[-1], grid, scale),
         **moment_errors(result.rates, result.state, time[-1]),
         **wall_measures(s, t_b >= 0.8 * t_b[-1], rest_heat),
         "wall_seconds": result.wall_seconds,
@@ -304,6 +305,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         H = scene.domain.upper[1] - scene.domain.lower[1]
         t = float(state["time"])
         row.update(compare_fields(spam_on_grid(ParticleSampler(rates, state["y"], t), grid, H0 / H), grid))
+        row.update(sampling_floor(rates, state["y"], t, grid, H0 / H))
         row.update(moment_errors(rates, state["y"], t))
         row["rescored_with"] = code_version()
         echo(f"{label}: velocity_l2 {row['velocity_l2']:.4g}, temperature_l2 {row['temperature_l2']:.4g}, "

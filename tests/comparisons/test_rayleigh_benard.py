@@ -46,14 +46,18 @@ def test_grid_reference_is_the_converged_study(grid):
 def test_start_from_grid_reproduces_the_grid_fields(grid):
     """Particles started from the grid's steady state carry it: interpolated back onto the grid (the f0 average
     with the run's h = 3), the velocity is within 6 % (L2; measured 5.2 %) at N = 1250 and the error falls by
-    more than 2.8x at N = 5000 (measured 1.6 %: the kernel's smoothing, ~ (h/H)^2); the
-    stretched lattice has the grid's density to 3 % away from the walls."""
+    more than 2.8x at N = 5000 (measured 1.6 %: the kernel's smoothing, ~ (h/H)^2). That start is the measure's
+    own floor on its arrangement (`sampling_floor`, reported with every row). The stretched lattice has the
+    grid's density to 3 % away from the walls."""
     errors = []
     for N in (1250, 5000):
         scene = rb.spam_scene(N, 3.0)
         y, model, rates = rb.from_grid(grid)(scene)
         scale = rb.H0 / scene.domain.upper[1]
         errors.append(rb.compare_fields(rb.spam_on_grid(ParticleSampler(rates, y, 0.0), grid, scale), grid))
+        floor = rb.sampling_floor(rates, y, 0.0, grid, scale)
+        for name in ("velocity_l2", "temperature_l2", "ke_field_error"):
+            assert floor[f"{name}_floor"] == pytest.approx(errors[-1][name], rel=1e-12, abs=1e-15)
         rho = rates.evaluate(y, 0.0)["rho"][:model.n_mobile]
         x = y[:model.n_mobile, :2] * scale
         interior = (x[:, 1] > 10) & (x[:, 1] < 40) & (x[:, 0] > 10) & (x[:, 0] < 90)
