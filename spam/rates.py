@@ -286,6 +286,8 @@ class Rates:
             out["plastic_strain"] = y[:, self.col_ep]
         if ev.T is not None:
             out["T"] = ev.T
+        if ev.q.size:  # Q = -kappa grad T of the book's two-pass conduction [book 5.8]
+            out["heat_flux"] = ev.q[:N] * (ev.rho * ev.rho)[:, None]
         return out
 
     def kernel_moments(self, y: np.ndarray, t: float):

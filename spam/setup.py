@@ -145,7 +145,8 @@ def initial_state(scene):
     if rates.col_e >= 0:
         ini, dom = scene.initial, scene.domain
         if ini.temperature:
-            T = linear_temperature(x[:, 1], dom.lower[1], dom.upper[1], *ini.temperature)
+            last = dom.dimension - 1  # y in 2D, x in 1D [book 5.8]
+            T = linear_temperature(x[:, last], dom.lower[last], dom.upper[last], *ini.temperature)
             y[:n, rates.col_e] = T * model.cv
         else:
             y[:n, rates.col_e] = ini.e
@@ -165,9 +166,9 @@ def check_initial(scene):
     lower, upper = np.asarray(dom.lower), np.asarray(dom.upper)
     gas = scene.material.eos == "ideal_gas"
     ini = scene.initial
-    if ini.temperature and (len(ini.temperature) != 2 or not gas or dim < 2):
-        raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] for an ideal "
-                         f"gas in 2 or 3 dimensions")
+    if ini.temperature and (len(ini.temperature) != 2 or not gas):
+        raise SceneError(f"key 'initial.temperature' = {ini.temperature!r}: expected [T_bottom, T_top] (along the "
+                         f"last axis) for an ideal gas")
     if ini.kick and (len(ini.kick) != dim + 1 or not 0 <= ini.kick[0] < particle_count(scene)
                      or ini.kick[0] != int(ini.kick[0])):
         raise SceneError(f"key 'initial.kick' = {ini.kick!r}: expected [particle index, then {dim} velocity "

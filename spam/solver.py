@@ -83,8 +83,8 @@ SCHEMA = {
                    choices=("numpy", "book")),
         "seed": Key(int, 1, "seed of the numpy generator"),
         "e": Key(float, 0.0, "specific internal energy (ideal gas)"),
-        "temperature": Key(list, [], "[T_bottom, T_top]: temperature linear in y instead of a uniform e (ideal gas)",
-                           item=float),
+        "temperature": Key(list, [], "[T_bottom, T_top]: temperature linear along the last axis (y; x in 1D) "
+                                     "instead of a uniform e (ideal gas)", item=float),
         "file": Key(str, "", "npz file with x (and v) for lattice = 'file'"),
         "relax_iterations": Key(int, 100, "iterations of the relaxation of a glass (spam/relaxation.py)",
                                 check=positive),
