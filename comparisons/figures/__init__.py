@@ -15,6 +15,8 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig1.7": ("comparisons.figures.particles:figure_1_7", "energy of the 16-particle molecular dynamics, RK4 (book 1.9)"),
     "fig3.7": ("comparisons.figures.particles:figure_3_7", "adiabatic atmosphere density profiles, SPAM = MD (book 3.14)"),
     "fig3.8": ("comparisons.figures.particles:figure_3_8", "isothermal atmosphere density profile (book 3.15)"),
+    "ex5.8": ("comparisons.figures.heat:figure_ex_5_8",
+              "steady 1D heat conduction between walls: dynamic, static mirrors, fixed particles (book 5.8; no figure)"),
     "fig5.9": ("comparisons.figures.particles:figure_5_9", "shear stress and energy of the sheared Lucy fluid (book 5.9)"),
     "fig7.2": ("comparisons.figures.relaxation:figure_7_2",
                "embedded-atom column relaxed under gravity against the force-balance profile (book 7.6)"),
