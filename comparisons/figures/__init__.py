@@ -1,4 +1,5 @@
-"""The book's figures that `spamcv reproduce` can make, all in this package.
+"""The book's figures that `spamcv reproduce` can make, all in this package (and ex5.8, the book's example 5.8,
+which has no figure).
 
 Each entry names a function `(out_dir: Path, quick: bool) -> list[dict]` that draws its PNGs with the CSV behind
 each (`comparisons.figures.plot`) and returns the book comparisons as `report.book_entry` dicts; `make` runs one
