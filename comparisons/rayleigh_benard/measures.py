@@ -96,6 +96,23 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
             "ke_field_book": float(smooth * M0), "ke_field_error": float(smooth / grid.ke_per_mass - 1.0)}
 
 
+def window_measures(rates, states, grid: GridReference, scale: float) -> dict:
+    """The field errors of the time mean over the states (time, y) of the run's last fifth, each f0-averaged onto
+    the grid's nodes, and how far the snapshots stray from that mean (RMS over the snapshots, relative to the
+    grid's |v|): a flow that is steady on its own particles has a small `velocity_fluctuation`, and then the mean's
+    error is its systematic difference from the grid, free of the particles' noise and of unsteadiness."""
+    from spam.interpolation import ParticleSampler
+
+    field_sets = [spam_on_grid(ParticleSampler(rates, y, t), grid, scale) for t, y in states]
+    mean = [np.mean([f[i] for f in field_sets], axis=0) for i in range(3)]
+    vx, vy, _ = grid.fields()
+    spread = np.mean([np.sum((f[0] - mean[0]) ** 2 + (f[1] - mean[1]) ** 2) for f in field_sets])
+    errors = compare_fields(mean, grid)
+    return {**{f"{name}_mean": errors[name] for name in ("velocity_l2", "temperature_l2", "ke_field_error")},
+            "velocity_fluctuation": float(np.sqrt(spread / np.sum(vx ** 2 + vy ** 2))),
+            "window_snapshots": len(field_sets)}
+
+
 def kinetic_energy_measures(t_book, ke, grid: GridReference, start: str) -> dict:
     """The particles' kinetic energy (book units, its history `ke` at book times `t_book`) against the grid's:
     at the same book time (the steady value when started from the grid), against the grid's Richardson limit once

@@ -12,15 +12,17 @@ from comparisons.rayleigh_benard.scaling import joint_h
 COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book",
            "steps", "dt",
            "ke_book", "ke_error", "ke_error_converged", "ke_field_book", "ke_field_error", "ke_drift",
-           "ke_history_difference", "velocity_l2", "temperature_l2", "velocity_l2_floor", "temperature_l2_floor",
-           "ke_field_error_floor", "nusselt_bottom", "nusselt_top", "energy_change", "heat_in", "heat_out",
-           "gravity_work", "wall_work", "budget_residual", "mass_drift", "zeroth_moment", "first_moment",
+           "ke_history_difference", "velocity_l2", "temperature_l2", "velocity_l2_mean", "temperature_l2_mean",
+           "ke_field_error_mean", "velocity_fluctuation", "window_snapshots", "velocity_l2_floor",
+           "temperature_l2_floor", "ke_field_error_floor", "nusselt_bottom", "nusselt_top", "energy_change", "heat_in",
+           "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift", "zeroth_moment", "first_moment",
            "wall_seconds", "particle_updates_per_second", "git")
 #: the columns printed on screen
 SHOWN = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book",
          "ke_error", "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2",
-         "temperature_l2", "velocity_l2_floor", "nusselt_bottom", "nusselt_top", "budget_residual", "zeroth_moment",
-         "first_moment", "wall_seconds", "particle_updates_per_second")
+         "temperature_l2", "velocity_l2_mean", "velocity_fluctuation", "velocity_l2_floor", "nusselt_bottom",
+         "nusselt_top", "budget_residual", "zeroth_moment", "first_moment", "wall_seconds",
+         "particle_updates_per_second")
 
 
 def work_precision(rows: list[dict], grid: GridReference) -> list[dict]:
@@ -64,8 +66,12 @@ def fits(rows: list[dict]) -> list[dict]:
         x = [math.sqrt(m["N"]) if kind != "h" else m["h_dx"] for m in members]
         label = f"N sweep at h/dx = {fixed:g}" if kind == "N" else f"h sweep at N = {fixed}" if kind == "h" else \
             "joint N, h path"
-        for measure in ("ke_error", "ke_field_error", "velocity_l2", "temperature_l2"):
-            fit = observed_order(x, [m[measure] for m in members])
+        for measure in ("ke_error", "ke_field_error", "velocity_l2", "temperature_l2", "velocity_l2_mean",
+                        "temperature_l2_mean"):
+            values = [m.get(measure, float("nan")) for m in members]
+            if not all(math.isfinite(v) for v in values):  # rows scored before the measure existed
+                continue
+            fit = observed_order(x, values)
             out.append({"sweep": f"{label}, {walls}, from {start}", "measure": measure, **fit,
                         "statement": verdict(f"{measure} ({label}, {walls})", fit).replace(
                             "in N^(1/2)", "in h/dx" if kind == "h" else "in N^(1/2)")})

@@ -19,6 +19,7 @@ SCENES = REPO / "data" / "scenes"
 SIDES = ("rigid", "periodic")
 H0 = 50.0  # height of the book's 100 x 50 box
 M0 = 5000.0  # its mass (unit density)
+SNAPSHOTS = 20  # field snapshots per run: the last fifth's four and the final one give the time-mean fields
 JOINT_H = 3.0  # h/dx at N = 5000 on the joint path; h/dx grows like N^(1/4), neighbours like N^(1/2)
 
 
@@ -58,7 +59,8 @@ def spam_scene(N: int, h_dx: float, walls: str = "dynamic", sides: str = "rigid"
                "effects.heat_conduction.D_T": base.effects.heat_conduction.D_T * s,
                "effects.gravity.g": [0.0, base.effects.gravity.g[1] / s],
                "time.dt": dt, "time.integrator": integrator, "time.t_end": t_book * s,
-               "output.every": max(1, int(round(every_book * s / dt))), "output.snapshots": 0,
+               "output.every": max(1, int(round(every_book * s / dt))),
+               "output.snapshots": max(1, int(round(t_book * s / dt / SNAPSHOTS))),
                "scene.name": f"rb-{walls}-{sides}-N{2 * n * n}-h{h_dx:g}-{remedy}",
                **remedy_changes(remedy, base.effects.keys())}
     if sides == "periodic":

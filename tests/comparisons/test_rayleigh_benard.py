@@ -68,6 +68,29 @@ def test_start_from_grid_reproduces_the_grid_fields(grid):
     assert errors[1]["velocity_l2"] < 0.35 * errors[0]["velocity_l2"]
 
 
+def test_window_measures_separate_noise_from_the_mean(grid):
+    """Two snapshots whose particle velocities differ by +-u from the grid's start: their time mean carries the
+    start's own error and their fluctuation is the averaged +-u relative to the grid's |v|, as the same f0
+    average of a uniform velocity u gives."""
+    scene = rb.spam_scene(450, 3.0)
+    y, model, rates = rb.from_grid(grid)(scene)
+    scale = rb.H0 / scene.domain.upper[1]
+    n, u = model.n_mobile, 0.01
+    plus, minus = y.copy(), y.copy()
+    plus[:n, 2] += u
+    minus[:n, 2] -= u
+    window = rb.window_measures(rates, [(0.0, plus), (0.0, minus)], grid, scale)
+    start = rb.compare_fields(rb.spam_on_grid(ParticleSampler(rates, y, 0.0), grid, scale), grid)
+    assert window["window_snapshots"] == 2
+    assert window["velocity_l2_mean"] == pytest.approx(start["velocity_l2"], rel=1e-10)
+    vx, vy, _ = grid.fields()
+    shift = rb.spam_on_grid(ParticleSampler(rates, plus, 0.0), grid, scale)[0] - \
+        rb.spam_on_grid(ParticleSampler(rates, y, 0.0), grid, scale)[0]
+    expected = np.sqrt(np.sum(shift ** 2) / np.sum(vx ** 2 + vy ** 2))
+    assert window["velocity_fluctuation"] == pytest.approx(expected, rel=1e-10)
+    assert 0.5 * u < np.sqrt(np.mean(shift ** 2)) <= u * (1 + 1e-12)  # mirror images carry -u near the walls
+
+
 def test_observed_order_and_floor():
     x = np.array([25.0, 50.0, 100.0, 200.0])
     fit = observed_order(x, 3.0 * x ** -2.0)
@@ -107,6 +130,7 @@ def test_coarse_comparison(tmp_path, grid):
     difference = [r["ke_history_difference"] for r in dynamic]
     assert difference[0] > difference[1] > difference[2], difference
     for r in spam + [big]:
+        assert r["window_snapshots"] == 5  # the last fifth of 20 snapshots
         assert r["mass_drift"] == 0.0
         assert math.isfinite(r["ke_book"]) and r["ke_book"] > 0
         # sampled once per book time unit, the wall powers' particle-scale oscillations limit the trapezoid
