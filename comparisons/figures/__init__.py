@@ -39,6 +39,8 @@ FIGURES: dict[str, tuple[str, str]] = {
                 "boundary constructions: fixed particles, static and dynamic mirrors (book 5.10)"),
     "fig5.12": ("comparisons.figures.rayleigh_benard:figure_5_12",
                 "kinetic-energy histories of the grid and the two mirror treatments (book 5.10)"),
+    "fig5.12-remedies": ("comparisons.figures.rayleigh_benard:figure_5_12_remedies",
+                         "Fig. 5.12 with SPAM's convection remedies, recommended+shifting (book 5.10; README)"),
     "fig6.3": ("comparisons.figures.lyapunov:figure_6_3", "largest Lyapunov exponents: the 1.3 scatterer, the 1.9 MD (book 6.8)"),
     "fig6.4": ("comparisons.figures.stability:figure_6_4", "kinetic energy and frequency of the 1D Lucy chain, h = 2, 5 (book 6.11)"),
     "fig6.5": ("comparisons.figures.stability:figure_6_5", "instability of the square Lucy-fluid lattice, h = 4 (book 6.11)"),

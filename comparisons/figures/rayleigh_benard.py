@@ -23,49 +23,64 @@ from spam.core.result import read_result
 MIRRORS = ("static", "dynamic")
 
 
-def book_runs(out: Path, quick: bool) -> tuple[dict, Path]:
+#: the particle scheme of the remedied Fig. 5.12 (README, "Keeping the arrangement ordered meets the grid")
+REMEDY = "recommended+shifting"
+
+
+def book_runs(out: Path, quick: bool, remedy: str = "book") -> tuple[dict, Path]:
     """The comparison behind Figs. 5.10 and 5.12: N = 5000, h/dx = 3, both mirrors from the initial rolls to
-    t = 5000 (the book's run length); quick: N = 450 to t = 300. Kept beside OUT and reused when it is there."""
+    t = 5000 (the book's run length) with particle scheme `remedy`; quick: N = 450 to t = 300. Kept beside OUT and
+    reused when it is there."""
     N, t_book = (450, 300.0) if quick else (5000, 5000.0)
-    target = Path(out).parent / f"rayleigh-benard-5.10-N{N}-t{t_book:g}"
+    target = Path(out).parent / (f"rayleigh-benard-5.10-N{N}-t{t_book:g}" + ("" if remedy == "book" else f"-{remedy}"))
     done = target / "comparison.json"
     if done.is_file():
         report = json.loads(done.read_text())
         report["rows"] = nan_for_null(report["rows"])
-        have = {r["walls"] for r in report["rows"] if r["solver"] == "spam" and r["N"] == rb.rb_n(N)}
+        have = {r["walls"] for r in report["rows"]
+                if r["solver"] == "spam" and r["N"] == rb.rb_n(N) and r.get("remedy", "book") == remedy}
         if report["t_book"] == t_book and report["start"] == "rest" and have >= set(MIRRORS):
             return report, target
-    return rb.compare(rb.cases_of([(N, 3.0)], MIRRORS), rb.Options("rigid", "rest", 0.2, t_book), 100, target), target
+    cases = rb.cases_of([(N, 3.0)], MIRRORS, (remedy,))
+    return rb.compare(cases, rb.Options("rigid", "rest", 0.2, t_book), 100, target), target
 
 
 def _spam_rows(report):
     return {r["walls"]: r for r in report["rows"] if r["solver"] == "spam"}
 
 
-def figure_5_12(out: Path, quick: bool) -> list[dict]:
-    """Kinetic-energy histories of the grid and of SPAM with static and dynamic mirrors [book 5.10, Fig. 5.12]."""
-    report, _ = book_runs(out, quick)
+def figure_5_12(out: Path, quick: bool, remedy: str = "book") -> list[dict]:
+    """Kinetic-energy histories of the grid and of SPAM with static and dynamic mirrors [book 5.10, Fig. 5.12], with
+    the book's particle scheme or with `remedy`."""
+    report, _ = book_runs(out, quick, remedy)
     g = report["grid"]["history"]
-    ke_histories(out / "fig5.12-kinetic-energy.png", (g["t_book"], g["ke_book"]),
+    name = "fig5.12-kinetic-energy" + ("" if remedy == "book" else "-remedies")
+    ke_histories(out / f"{name}.png", (g["t_book"], g["ke_book"]),
                  f"grid {report['grid']['nx']} x {report['grid']['ny']}",
                  {label: (h["t_book"], h["ke_book"]) for label, h in report["histories"].items()},
-                 "Book Fig. 5.12: Rayleigh-Benard kinetic energy, Ra = 40 000", t_end=report["t_book"])
+                 "Book Fig. 5.12: Rayleigh-Benard kinetic energy, Ra = 40 000"
+                 + ("" if remedy == "book" else f", SPAM with {remedy}"), t_end=report["t_book"])
     spam = _spam_rows(report)
     ke_grid = report["grid"]["ke_book"]
     apart = abs(spam["static"]["ke_book"] - spam["dynamic"]["ke_book"]) / ke_grid
     off = min(abs(spam[w]["ke_error"]) for w in MIRRORS)
-    N = spam["static"]["N"]
-    stopped = [book_entry(f"{w} mirror: run stopped at t", report["t_book"], spam[w]["t_book"], spam[w]["status"])
+    N, scheme = spam["static"]["N"], "" if remedy == "book" else f" with {remedy}"
+    stopped = [book_entry(f"{w} mirror{scheme}: run stopped at t", report["t_book"], spam[w]["t_book"], spam[w]["status"])
                for w in MIRRORS if spam[w].get("status", "").startswith("blown-up")]
     return stopped + [
-        book_entry(f"static mirror: KE error against the grid, N = {N}", 0.03, abs(spam["static"]["ke_error"]),
+        book_entry(f"static mirror{scheme}: KE error against the grid, N = {N}", 0.03, abs(spam["static"]["ke_error"]),
                    "book 5.10: a few thousand particles agree with the grid within a few percent (static mirror)"),
-        book_entry(f"dynamic mirror: KE error against the grid, N = {N}", 0.03, abs(spam["dynamic"]["ke_error"]),
+        book_entry(f"dynamic mirror{scheme}: KE error against the grid, N = {N}", 0.03, abs(spam["dynamic"]["ke_error"]),
                    "book 5.10: no improvement over static in two dimensions"),
         book_entry("KE difference static - dynamic over the smaller deviation from the grid", float("nan"),
                    apart / off if off else float("nan"),
                    "book 5.10: the two mirrors differ, but by less than either differs from the grid (< 1)"),
     ]
+
+
+def figure_5_12_remedies(out: Path, quick: bool) -> list[dict]:
+    """Fig. 5.12 with the convection remedies (REMEDY) in place of the book's particle scheme."""
+    return figure_5_12(out, quick, REMEDY)
 
 
 def figure_5_10(out: Path, quick: bool) -> list[dict]:
