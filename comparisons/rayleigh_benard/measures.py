@@ -93,7 +93,28 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
     smooth = grid.model.diagnostics(grid.model.pack(rho, sx, sy, e), 1.0)["kinetic_energy"] / grid.final["mass"]
     return {"velocity_l2": float(np.sqrt(np.sum((sx - vx) ** 2 + (sy - vy) ** 2) / np.sum(vx ** 2 + vy ** 2))),
             "temperature_l2": float(np.sqrt(np.mean((sT - T) ** 2)) / dT),
-            "ke_field_book": float(smooth * M0), "ke_field_error": float(smooth / grid.ke_per_mass - 1.0)}
+            "ke_field_book": float(smooth * M0), "ke_field_error": float(smooth / grid.ke_per_mass - 1.0),
+            "roll_shift": roll_shift(sy, grid)}
+
+
+def roll_boundaries(vy, x) -> np.ndarray:
+    """Where the rolls meet at mid-height: the sign changes of the vertical velocity `vy` along the node row `x`
+    (linear between nodes), leaving out the side walls' own zeros."""
+    i = np.flatnonzero(np.sign(vy[:-1]) * np.sign(vy[1:]) < 0)
+    at = x[i] - vy[i] * (x[i + 1] - x[i]) / (vy[i + 1] - vy[i])
+    return at[(at > x[0] + 2.0) & (at < x[-1] - 2.0)]
+
+
+def roll_shift(vy_spam, grid: GridReference) -> float:
+    """The mean distance (book lengths) between the SPAM flow's and the grid's roll boundaries at mid-height; NaN
+    when the two flows have different numbers of rolls. The boundaries' positions are a slow mode of the
+    convection (the rolls' widths relax on the diffusion time H^2/nu), so a small difference of the physics can
+    move them far; a shifted boundary alone gives a velocity error of order its shift over the width of the
+    up-flow there."""
+    gx, gy = grid.nodes()
+    mid = int(np.argmin(np.abs(gy[:, 0] - 0.5 * (gy[0, 0] + gy[-1, 0]))))
+    ours, theirs = roll_boundaries(vy_spam[mid], gx[mid]), roll_boundaries(grid.fields()[1][mid], gx[mid])
+    return float(np.mean(np.abs(ours - theirs))) if ours.size == theirs.size else float("nan")
 
 
 def window_measures(rates, states, grid: GridReference, scale: float) -> dict:
@@ -108,7 +129,8 @@ def window_measures(rates, states, grid: GridReference, scale: float) -> dict:
     vx, vy, _ = grid.fields()
     spread = np.mean([np.sum((f[0] - mean[0]) ** 2 + (f[1] - mean[1]) ** 2) for f in field_sets])
     errors = compare_fields(mean, grid)
-    return {**{f"{name}_mean": errors[name] for name in ("velocity_l2", "temperature_l2", "ke_field_error")},
+    return {**{f"{name}_mean": errors[name] for name in ("velocity_l2", "temperature_l2", "ke_field_error",
+                                                          "roll_shift")},
             "velocity_fluctuation": float(np.sqrt(spread / np.sum(vx ** 2 + vy ** 2))),
             "window_snapshots": len(field_sets)}
 

@@ -91,6 +91,18 @@ def test_window_measures_separate_noise_from_the_mean(grid):
     assert 0.5 * u < np.sqrt(np.mean(shift ** 2)) <= u * (1 + 1e-12)  # mirror images carry -u near the walls
 
 
+def test_roll_shift_measures_where_the_rolls_meet(grid):
+    """The grid's own flow has no roll shift; stretched about the box's centre by 4 %, its two roll boundaries
+    (at x = 24.65 and 75.35 of the book's 100 x 50 box) move out by 4 % of their distance 25.35 from it."""
+    assert rb.compare_fields(grid.fields(), grid)["roll_shift"] == 0.0
+    gx, gy = grid.nodes()
+    stretched = grid.on_grid(np.column_stack([(50.0 + (gx - 50.0) / 1.04).ravel(), gy.ravel()]))
+    vy = stretched["velocity_y"].reshape(gx.shape)
+    boundary = rb.roll_boundaries(grid.fields()[1][gy.shape[0] // 2], gx[0])
+    assert boundary == pytest.approx([24.65, 75.35], abs=0.01)
+    assert rb.roll_shift(vy, grid) == pytest.approx(0.04 * (50.0 - boundary[0]), rel=0.01)
+
+
 def test_observed_order_and_floor():
     x = np.array([25.0, 50.0, 100.0, 200.0])
     fit = observed_order(x, 3.0 * x ** -2.0)
