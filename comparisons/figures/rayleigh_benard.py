@@ -68,9 +68,11 @@ def figure_5_12(out: Path, quick: bool, remedy: str = "book") -> list[dict]:
     stopped = [book_entry(f"{w} mirror{scheme}: run stopped at t", report["t_book"], spam[w]["t_book"], spam[w]["status"])
                for w in MIRRORS if spam[w].get("status", "").startswith("blown-up")]
     return stopped + [
-        book_entry(f"static mirror{scheme}: KE error against the grid, N = {N}", 0.03, abs(spam["static"]["ke_error"]),
+        book_entry(f"static mirror{scheme}: KE error against the grid, N = {N}", 0.03,
+                   abs(spam["static"]["ke_error"]),
                    "book 5.10: a few thousand particles agree with the grid within a few percent (static mirror)"),
-        book_entry(f"dynamic mirror{scheme}: KE error against the grid, N = {N}", 0.03, abs(spam["dynamic"]["ke_error"]),
+        book_entry(f"dynamic mirror{scheme}: KE error against the grid, N = {N}", 0.03,
+                   abs(spam["dynamic"]["ke_error"]),
                    "book 5.10: no improvement over static in two dimensions"),
         book_entry("KE difference static - dynamic over the smaller deviation from the grid", float("nan"),
                    apart / off if off else float("nan"),

@@ -15,6 +15,7 @@ from comparisons.rayleigh_benard.sweep import SWEEPS, Case, Options, cases_of, c
     predicted_seconds, rescore, run_spam, runs_of
 
 __all__ = ["compare_fields", "from_grid", "roll_boundaries", "roll_shift", "sampling_floor", "spam_on_grid",
-           "window_measures", "GridReference", "grid_reference", "write_cache", "COLUMNS", "fits", "work_precision", "H0", "M0", "SIDES", "box_height", "joint_h", "rb_n",
+           "window_measures", "GridReference", "grid_reference", "write_cache", "COLUMNS", "fits", "work_precision",
+           "H0", "M0", "SIDES", "box_height", "joint_h", "rb_n",
            "spam_scene", "SWEEPS", "Case", "Options", "cases_of", "compare", "finished_runs", "predicted_seconds",
            "rescore", "run_spam", "runs_of"]

@@ -15,13 +15,13 @@ COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start",
            "ke_history_difference", "velocity_l2", "temperature_l2", "velocity_l2_mean", "temperature_l2_mean",
            "ke_field_error_mean", "roll_shift", "roll_shift_mean", "velocity_fluctuation", "window_snapshots",
            "velocity_l2_floor", "temperature_l2_floor", "ke_field_error_floor", "nusselt_bottom", "nusselt_top",
-           "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift", "zeroth_moment", "first_moment",
-           "wall_seconds", "particle_updates_per_second", "git")
+           "energy_change", "heat_in", "heat_out", "gravity_work", "wall_work", "budget_residual", "mass_drift",
+           "zeroth_moment", "first_moment", "wall_seconds", "particle_updates_per_second", "git")
 #: the columns printed on screen
 SHOWN = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neighbours", "t_book", "ke_book",
          "ke_error", "ke_error_converged", "ke_field_error", "ke_drift", "ke_history_difference", "velocity_l2",
-         "temperature_l2", "velocity_l2_mean", "velocity_fluctuation", "velocity_l2_floor", "roll_shift", "nusselt_bottom",
-         "nusselt_top", "budget_residual", "zeroth_moment", "first_moment", "wall_seconds",
+         "temperature_l2", "velocity_l2_mean", "velocity_fluctuation", "velocity_l2_floor", "roll_shift",
+         "nusselt_bottom", "nusselt_top", "budget_residual", "zeroth_moment", "first_moment", "wall_seconds",
          "particle_updates_per_second")
 
 
