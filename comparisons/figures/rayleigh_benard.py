@@ -65,8 +65,8 @@ def figure_5_12(out: Path, quick: bool, remedy: str = "book") -> list[dict]:
     apart = abs(spam["static"]["ke_book"] - spam["dynamic"]["ke_book"]) / ke_grid
     off = min(abs(spam[w]["ke_error"]) for w in MIRRORS)
     N, scheme = spam["static"]["N"], "" if remedy == "book" else f" with {remedy}"
-    stopped = [book_entry(f"{w} mirror{scheme}: run stopped at t", report["t_book"], spam[w]["t_book"], spam[w]["status"])
-               for w in MIRRORS if spam[w].get("status", "").startswith("blown-up")]
+    stopped = [book_entry(f"{w} mirror{scheme}: run stopped at t", report["t_book"], spam[w]["t_book"],
+                          spam[w]["status"]) for w in MIRRORS if spam[w].get("status", "").startswith("blown-up")]
     return stopped + [
         book_entry(f"static mirror{scheme}: KE error against the grid, N = {N}", 0.03,
                    abs(spam["static"]["ke_error"]),
