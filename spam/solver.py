@@ -156,7 +156,7 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         resume: bool = False) -> Result:
     """Integrate the scene; `state_factory(scene) -> (y0, model, rates)` lets molecular dynamics (and starts from
     another solver's state) share the loop. `resume`: continue from the checkpoint in `out_dir`. The result
-    carries `.state`, `.model` and `.rates` of the end."""
+    carries `.state`, `.model` and `.rates` of the end (`stored` reads a finished run back the same way)."""
     y, model, rates = state_factory(scene)
     dt, n_steps = scene.time.dt, steps_of(scene)
     step = INTEGRATORS[scene.time.integrator]
@@ -173,9 +173,11 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         _, twin_model, twin_rates = state_factory(scene)
         twin = lyapunov.Twin(scene.diagnostics.lyapunov, clock["y"].copy(), twin_model, twin_rates, step, dt)
 
+    def carried():
+        return {name: getattr(rates, name) for name in CARRIED if hasattr(rates, name)}
+
     def checkpoint(n):
-        carried = {name: getattr(rates, name) for name in CARRIED if hasattr(rates, name)}
-        result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **carried})
+        result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **carried()})
 
     def advance():  # time and state change together, so that an interrupt saves a consistent pair
         t_new = clock["t"] + dt
@@ -195,7 +197,7 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
 
     def save(n, tag, st):
         mesh, arrays = particle_mesh(rates, model, st["y"], st["time"])
-        result.snapshot(n, st["time"], mesh=mesh, arrays=arrays, tag=tag)
+        result.snapshot(n, st["time"], mesh=mesh, arrays={**arrays, **carried()}, tag=tag)
 
     out = scene.output
     run_steps(result, Stepper(advance, observe, lambda: health(clock["fields"]), state, save,
@@ -217,10 +219,27 @@ def restore(result, rates, clock, out_dir) -> int:
     steps; returns the step to continue after."""
     first, saved = result.restore(out_dir)
     clock["t"], clock["y"] = float(saved["time"]), saved["y"]
+    carry(rates, saved)
+    return first
+
+
+def carry(rates, saved: dict):
+    """Give `rates` what it carried between steps (CARRIED), from the arrays of a checkpoint or snapshot."""
     for name in CARRIED:
         if name in saved:
             setattr(rates, name, saved[name] if saved[name].ndim else float(saved[name]))
-    return first
+
+
+def stored(scene, folder, state_factory=initial_state) -> Result:
+    """The finished run of `scene` in `folder` read back, with the `.state`, `.model`, `.rates` and sampler of its
+    end as `run` leaves them: the last snapshot's state, the right-hand side rebuilt with what it carried."""
+    result = Result.read(folder, scene)
+    _, model, rates = state_factory(scene)
+    end = result.snapshot_arrays(-1)
+    carry(rates, end)
+    result.state, result.model, result.rates = end["y"], model, rates
+    result.sampler = ParticleSampler(rates, end["y"], float(end["time"]))
+    return result
 
 
 def particle_mesh(rates, model, y, t):

@@ -11,7 +11,7 @@ import time as _time
 from dataclasses import dataclass
 from typing import Callable
 
-from spam.core.result.result import Result, SimulationError
+from spam.core.result.result import Result, SimulationError, stopped_message
 
 
 @dataclass(frozen=True)
@@ -141,8 +141,7 @@ def _observation(result, stepper, schedule, clock, step, good, problem):
         result.final = {"error": problem, "step": step, "time": stepper.clock()}
         result.wall_seconds = clock.total()
         stepper.save(good[0], "last_good", good[1])
-        raise SimulationError(f"{result.solver}: {problem} at step {step}, t = {stepper.clock():.6g}; "
-                              f"last good state kept on disk (tag 'last_good')")
+        raise SimulationError(stopped_message(result.solver, result.final))
     result.record({"step": step, **row})
     good = (step, stepper.state())
     now = _time.perf_counter()

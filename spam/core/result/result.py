@@ -40,7 +40,8 @@ def _stamp_time(path: Path, time: float):
     _write_text(path, text.replace("<UnstructuredGrid>\n", "<UnstructuredGrid>\n" + stamp, 1))
 
 
-def _alive(pid: int) -> bool:
+def alive(pid: int) -> bool:
+    """Whether process `pid` of this host still runs."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -56,9 +57,20 @@ def read_result(folder) -> dict:
     data = json.loads((Path(folder) / "result.json").read_text())
     prov = data.get("provenance", {})
     if data.get("status") == "running" and prov.get("host") == platform.node() and prov.get("pid") \
-            and not _alive(int(prov["pid"])):
+            and not alive(int(prov["pid"])):
         data["status"] = "killed"
     return data
+
+
+def _series(stored: dict) -> dict:
+    """Time series read back from JSON, the nulls of non-finite numbers as NaN again."""
+    return {k: [float("nan") if v is None else v for v in values] for k, values in stored.items()}
+
+
+def stopped_message(solver: str, final: dict) -> str:
+    """What a run of `solver` that blew up says, from its final values: what went wrong, where and when."""
+    return (f"{solver}: {final['error']} at step {final['step']}, t = {final['time']:.6g}; "
+            f"last good state kept on disk (tag 'last_good')")
 
 
 def scene_name(run: dict) -> str:
@@ -85,6 +97,18 @@ class Result:
         self.sampler = None  # points -> {field name: values} of the final state, attached by the solver
         if self.out_dir is not None:
             (self.out_dir / "fields").mkdir(parents=True, exist_ok=True)
+
+    @classmethod
+    def read(cls, folder, scene=None) -> Result:
+        """The run written to `folder`, read back as result.json keeps it (status, provenance, resolution, series,
+        snapshots with their arrays on disk, final values, counters, wall time)."""
+        data = read_result(folder)
+        result = cls(data["solver"], scene, folder, data["resolution"])
+        result.provenance, result.status, result.snapshots = data["provenance"], data["status"], data["snapshots"]
+        result.series = _series(data["series"])
+        result.final = {k: float("nan") if v is None else v for k, v in data["final"].items()}
+        result.wall_seconds, result.counters = data["wall_seconds"], data["counters"]
+        return result
 
     # -- time series --------------------------------------------------------------------------
     def record(self, values: dict):
@@ -171,7 +195,7 @@ class Result:
             saved = json.loads(str(data["result"]))
             arrays = {k: data[k] for k in data.files if k not in ("step", "result")}
             step = int(data["step"])
-        self.series = {k: [float("nan") if v is None else v for v in values] for k, values in saved["series"].items()}
+        self.series = _series(saved["series"])
         self.snapshots = saved["snapshots"]
         self.wall_seconds = saved["wall_seconds"]
         self.provenance["resumed"] = {"step": step, "from": saved["provenance"]}
