@@ -194,8 +194,10 @@ def cmd_compare(args) -> int:
     for case in cases:  # every scene of the sweep validated before the grid runs
         case.scene(options)
     _threads(args.threads)
-    with Staged(out, keep=("cache",)) as tmp:  # the grid reference cached by code version is reused
-        report = rb.compare(cases, options, args.grid or 100, tmp, args.json, progress=not args.quiet)
+    staged = Staged(out, keep=("cache", "runs"))  # the grid reference cached by code version and the run store
+    with staged as tmp:
+        report = rb.compare(cases, options, args.grid or 100, tmp, args.json, progress=not args.quiet,
+                            earlier=staged.left_over("runs"))
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 

@@ -18,6 +18,12 @@ def _link(source, target):
         shutil.copy2(source, target)
 
 
+def link_copy(source, target):
+    """The folder `source` copied to `target` as hard links (copies where the file system allows none): cheap, for
+    files that are only read from then on."""
+    shutil.copytree(source, target, copy_function=_link)
+
+
 def _holds_files(path: Path) -> bool:
     return path.is_dir() and any(path.iterdir())
 
@@ -25,8 +31,8 @@ def _holds_files(path: Path) -> bool:
 class Staged:
     """`with Staged(out) as tmp:` work in `tmp`, a new folder beside `out`. On success `tmp` replaces `out` (the
     earlier files removed). On failure (an exception, Ctrl-C) the work so far goes to `out` if it held nothing, else
-    to `out.failed`, and the earlier result stays as it was. Sub-folders named in `keep` (caches that depend only on
-    the code version) are carried over from `out` into `tmp` by hard links, without touching `out`."""
+    to `out.failed`, and the earlier result stays as it was. Sub-folders named in `keep` (caches keyed by code
+    version, run stores) are carried over from `out` into `tmp` by hard links, without touching `out`."""
 
     def __init__(self, out, keep: tuple[str, ...] = (), tmp: Path | None = None):
         self.out = Path(out)
@@ -41,7 +47,7 @@ class Staged:
         self.tmp.mkdir(parents=True)
         for name in self.keep:
             if (self.out / name).is_dir():
-                shutil.copytree(self.out / name, self.tmp / name, copy_function=_link)
+                link_copy(self.out / name, self.tmp / name)
         return self.tmp
 
     def __exit__(self, kind, exc, tb):
@@ -55,6 +61,19 @@ class Staged:
             print(f"spamcv: the earlier result in {self.out} is kept; this run's files are in {failed}",
                   file=sys.stderr)
         return False
+
+    def left_over(self, name: str) -> list[Path]:
+        """The `name` sub-folders that stopped work into `out` left beside it: in `out.failed`, and in the partial
+        folders of processes that are gone (killed)."""
+        from spam.core.result.result import alive
+
+        partial = f".{self.out.name}.partial-"
+        places = [self.out.with_name(self.out.name + ".failed")]
+        for folder in self.out.parent.glob(partial + "*"):
+            pid = folder.name[len(partial):]
+            if folder != self.tmp and pid.isdigit() and not alive(int(pid)):
+                places.append(folder)
+        return [p / name for p in places if (p / name).is_dir()]
 
     def _replace(self, target: Path):
         """Move the staged folder onto `target`, removing what was there."""

@@ -16,6 +16,7 @@ from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kine
 from comparisons.rayleigh_benard.reference import GridReference, grid_reference
 from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, work_precision
 from comparisons.rayleigh_benard.scaling import H0, M0, box_height, joint_h, rb_n, spam_scene
+from comparisons.runstore import RunStore
 from spam.core.result import read_result, scene_name
 from spam.core.result.provenance import code_version
 
@@ -49,12 +50,6 @@ class Case:
     def scene(self, options: Options):
         return spam_scene(self.N, self.h_dx, self.walls, options.sides, options.dt, options.t_book,
                           T_floor=options.T_floor, remedy=self.remedy, integrator=self.integrator)
-
-    @property
-    def folder(self) -> str:
-        """The run's folder in the comparison's output."""
-        return (f"N{self.N}-h{self.h_dx:g}-{self.walls}" + ("" if self.remedy == "book" else f"-{self.remedy}")
-                + ("" if self.integrator == "rk4" else f"-{self.integrator}"))
 
     @property
     def label(self) -> str:
@@ -110,15 +105,25 @@ def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
     return EVALUATIONS["rk4"] * model.n_mobile * steps / (time.perf_counter() - start)
 
 
-def run_spam(case: Case, grid: GridReference, options: Options = Options(), out_dir=None, progress=True) -> dict:
-    """One SPAM run against the grid: the row of the comparison table, plus its KE history (book units)."""
+def start_of(options: Options, grid: GridReference) -> str:
+    """What a run starts from besides its scene, part of its key in the run store: the grid state, or rest."""
+    return f"grid {grid.sides} {grid.nx}x{grid.ny}" if options.start == "grid" else "rest"
+
+
+def run_spam(case: Case, grid: GridReference, options: Options = Options(), store: RunStore | None = None,
+             progress=True) -> dict:
+    """One SPAM run against the grid (taken from `store` where it holds it, see RunStore.run; without a store,
+    kept in memory only): the row of the comparison table, plus its KE history (book units)."""
     from comparisons.report import git_revision
     from spam import solver
     from spam.diagnostics import moment_errors
 
     scene = case.scene(options)
     factory = from_grid(grid) if options.start == "grid" else solver.initial_state
-    result = solver.run(scene, out_dir=out_dir, progress=progress, state_factory=factory)
+    if store is None:
+        result = solver.run(scene, progress=progress, state_factory=factory)
+    else:
+        result = store.run(scene, solver, progress, start_of(options, grid), state_factory=factory)
     scale = H0 / (scene.domain.upper[1] - scene.domain.lower[1])
     s = result.series
     time, kinetic = result.curve("kinetic_energy")
@@ -195,10 +200,10 @@ class Comparison:
             "dt": options.dt, "t_book": options.t_book, "start": options.start, "T_floor": options.T_floor}
         self.report = {}
 
-    def add(self, case: Case, run: dict):
+    def add(self, case: Case, run: dict, folder: Path):
         self.rows.append(run["row"])
         self.histories[case.label] = (run["t_book"], run["ke_book"])
-        self.run_dirs[case.label] = case.folder
+        self.run_dirs[case.label] = str(folder.relative_to(self.out))
         self.write()
 
     def write(self):
@@ -229,43 +234,56 @@ class Comparison:
         echo(f"\nwrote {self.out / 'rows.csv'}, {self.out / 'comparison.json'} and the plots in {self.out}")
 
 
-def _predicted_costs(cases: list[Case], options: Options, echo) -> list[float]:
-    """Each case's predicted seconds at the throughput measured now; a sweep that would not end is refused."""
+def _predicted_costs(cases: list[Case], options: Options, store: RunStore, start: str, echo) -> list[float]:
+    """Each case's predicted seconds still to run (0 for a run the store holds, the remaining steps of one it
+    resumes) at the throughput measured now; a sweep that would not end is refused."""
     from spam.core.guards import require_eta
 
+    plans = [store.plan(c.scene(options), start) for c in cases]
+    todo = [c for c, (_, left) in zip(cases, plans) if left]
+    if not todo:
+        echo(f"every run of the sweep is in the run store {store.folder}: all reused")
+        return [0.0] * len(cases)
     # per evaluation, so probed at the default dt: at a --dt beyond the stable step the probe itself would blow up
-    rate = measure_throughput(cases[0].walls, options.sides)
-    cost = [predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, rate, c.integrator)[0] for c in cases]
+    rate = measure_throughput(todo[0].walls, options.sides)
+    cost = [left * predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, rate, c.integrator)[0]
+            for c, (_, left) in zip(cases, plans)]
+    said = [plan if plan == "reused" else f"{s:.0f} s" + ("" if plan == "new" else f" ({plan})")
+            for s, (plan, _) in zip(cost, plans)]
     echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
-         + ", ".join(f"{c}: {s:.0f} s" for c, s in zip(cases, cost)) + f"; total {sum(cost):.0f} s")
+         + ", ".join(f"{c}: {what}" for c, what in zip(cases, said)) + f"; total {sum(cost):.0f} s")
     for c, s in zip(cases, cost):  # the measured speed refuses a sweep that would not end
         require_eta(s * rate, f"the run at {c}", per_second=rate)
     return cost
 
 
 def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Path("runs/compare-rayleigh-benard"),
-            json_path=None, progress=True, echo=print) -> dict:
-    """Grid reference, predicted cost, then one SPAM run per case (`cases_of`); rows written after every run so
-    that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision, ...}."""
+            json_path=None, progress=True, echo=print, earlier=()) -> dict:
+    """Grid reference, predicted cost, then one SPAM run per case (`cases_of`), each kept in the run store
+    out/runs (which reuses the runs it, or the stores `earlier`, hold and resumes the stopped ones); rows written
+    after every run so that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision, ...}."""
     from spam.core.result import SimulationError
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    store = RunStore(out / "runs", earlier, echo)
     grid = grid_reference(options.sides, grid_nx, cache=out / "cache", progress=progress)
     echo(f"grid reference: {grid.nx} x {grid.ny} zones, {options.sides} sides, KE = {grid.ke_book:.4f} "
          f"(Richardson limit {grid.ke_limit:.4f}, so the grid's own KE error is "
          f"{grid.ke_book / grid.ke_limit - 1.0:+.2%}), {grid.wall_seconds:.1f} s")
-    cost = _predicted_costs(cases, options, echo)
+    start = start_of(options, grid)
+    cost = _predicted_costs(cases, options, store, start, echo)
     table = Comparison(out, grid, options, json_path)
     try:
         for case, predicted in zip(cases, cost):
+            folder = store.place(case.scene(options), start)
             try:
-                run = run_spam(case, grid, options, out_dir=out / case.folder, progress=progress)
+                run = run_spam(case, grid, options, store, progress=progress)
             except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
                 echo(f"{case}: {exc}")
-                run = blown_up(case, grid, options, out / case.folder, str(exc))
+                run = blown_up(case, grid, options, folder, str(exc))
             run["row"]["predicted_seconds"] = predicted
-            table.add(case, run)
+            table.add(case, run, folder)
     finally:
         table.write()
         table.print(echo)

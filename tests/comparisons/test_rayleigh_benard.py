@@ -183,3 +183,76 @@ def test_fits_report_the_joint_path():
             for N, e in ((1250, 0.4), (5000, 0.2), (20000, 0.1))]
     joint = [f for f in fits(rows) if f["sweep"].startswith("joint") and f["measure"] == "velocity_l2"]
     assert len(joint) == 1 and abs(joint[0]["order"] - 1.0) < 1e-9
+
+
+def _same_rows(first, second, differ=("predicted_seconds",)):
+    """The rows of two comparisons are equal, value for value (NaN as NaN), but for the columns `differ`."""
+    assert len(first) == len(second)
+    for a, b in zip(first, second):
+        np.testing.assert_equal({k: v for k, v in a.items() if k not in differ},
+                                {k: v for k, v in b.items() if k not in differ})
+
+
+def test_a_sweep_run_again_reuses_its_runs(tmp_path, grid, monkeypatch):
+    """The same sweep into the same folder takes no new step: each run comes from the run store (its result.json
+    untouched) and is rescored to the same row; a changed scene, start or code version is a new run."""
+    from comparisons import runstore
+    from spam import solver
+
+    rb.write_cache(grid, tmp_path / "cache")
+    cases, options = rb.cases_of([(450, 3.0)]), rb.Options(t_book=20.0)
+    first = rb.compare(cases, options, 100, tmp_path, progress=False, echo=lambda *_: None)
+    stored = tmp_path / first["run_dirs"][cases[0].label] / "result.json"
+    written = stored.stat().st_mtime_ns
+    monkeypatch.setattr(solver, "run", lambda *a, **k: pytest.fail("a run started"))
+    said = []
+    second = rb.compare(cases, options, 100, tmp_path, progress=False, echo=said.append)
+    assert stored.stat().st_mtime_ns == written and any("all reused" in line for line in said)
+    assert second["run_dirs"] == first["run_dirs"]
+    _same_rows(first["rows"], second["rows"])
+    store, scene, start = runstore.RunStore(tmp_path / "runs"), cases[0].scene(options), sweep.start_of(options, grid)
+    assert store.plan(scene, start) == ("reused", 0.0)
+    assert store.plan(scene.replace({"time.dt": 0.1}), start)[0] == "new"
+    assert store.plan(rb.Case(450, 3.0, remedy="recommended").scene(options), start)[0] == "new"
+    assert store.plan(scene, "rest")[0] == "new"
+    monkeypatch.setattr(runstore, "code_version", lambda: "another-version")
+    assert store.plan(scene, start)[0] == "new"
+
+
+def test_a_stopped_run_resumes_to_the_uninterrupted_end(tmp_path, grid, monkeypatch):
+    """A sweep stopped after a run's first checkpoint, run again, continues that run from the checkpoint and ends
+    bit for bit where the uninterrupted run ends: the same series, end state and row. (Without a Verlet skin: a
+    resumed run builds its neighbour table at the checkpoint, the uninterrupted one kept an older table, whose
+    other order of the same pairs changes the sums in the last bits.)"""
+    from spam.core.result import Result, read_result
+
+    real_scene, real_checkpoint = sweep.spam_scene, Result.write_checkpoint
+    checkpointed = {"output.checkpoint_every": 10, "resolution.skin": 0.0}
+    monkeypatch.setattr(sweep, "spam_scene", lambda *a, **k: real_scene(*a, **k).replace(checkpointed))
+    cases, options = rb.cases_of([(450, 3.0)]), rb.Options(t_book=20.0)
+    for out in ("whole", "stopped"):
+        rb.write_cache(grid, tmp_path / out / "cache")
+    whole = rb.compare(cases, options, 100, tmp_path / "whole", progress=False, echo=lambda *_: None)
+    stops = []
+
+    def stop_after_first(self, step, arrays):
+        real_checkpoint(self, step, arrays)
+        if not stops:
+            stops.append(step)
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(Result, "write_checkpoint", stop_after_first)
+    with pytest.raises(KeyboardInterrupt):
+        rb.compare(cases, options, 100, tmp_path / "stopped", progress=False, echo=lambda *_: None)
+    monkeypatch.setattr(Result, "write_checkpoint", real_checkpoint)
+    said = []
+    resumed = rb.compare(cases, options, 100, tmp_path / "stopped", progress=False, echo=said.append)
+    assert stops == [10] and any("resumed from step 10 of 30" in line for line in said)
+    folders = [tmp_path / out / report["run_dirs"][cases[0].label] for out, report in
+               (("whole", whole), ("stopped", resumed))]
+    runs = [read_result(f) for f in folders]
+    assert runs[1]["provenance"]["resumed"]["step"] == 10 and runs[1]["status"] == "finished"
+    assert runs[0]["series"] == runs[1]["series"]
+    ends = [np.load(f / run["snapshots"][-1]["npz"])["y"] for f, run in zip(folders, runs)]
+    assert np.array_equal(ends[0], ends[1])
+    _same_rows(whole["rows"], resumed["rows"], ("predicted_seconds", "wall_seconds", "particle_updates_per_second"))
