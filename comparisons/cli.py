@@ -229,9 +229,11 @@ def compare_solid(args, out: Path) -> int:
         for h in h_dxs:
             solids.spam_scene(args.problem, dx, h, dt_dx, shared, extra=spam_set)
     _threads(args.threads)
-    with Staged(out) as tmp:
+    staged = Staged(out, keep=("runs",))
+    with staged as tmp:
         report = solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
-                                progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
+                                progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set,
+                                earlier=staged.left_over("runs"))
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 

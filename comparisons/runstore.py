@@ -72,11 +72,11 @@ class RunStore:
         folder, status = found
         if status in STOPPED:
             own_copy(folder, place)
-            self.echo(f"{scene.name}: resuming the stopped run in {place} from its checkpoint")
+            self.echo(f"{scene.name}: resuming the stopped run {place.name} of the run store from its checkpoint")
             return module.run(scene, out_dir=place, progress=progress, resume=True, **given)
         if folder != place:
             link_copy(folder, place)
-        self.echo(f"{scene.name}: reusing the {status} run in {place}")
+        self.echo(f"{scene.name}: reusing the {status} run {place.name} of the run store")
         if status == "blown-up":
             stored = Result.read(place, scene)
             raise SimulationError(stopped_message(stored.solver, stored.final))

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.convergence import observed_order, verdict
+from comparisons.runstore import RunStore
 from comparisons.solvers import load_scene
 from spam.core.perforation import perforated as went_through
 from spam.core.scene import parse_override
@@ -145,11 +146,11 @@ def _monotone(strain, stress):
 
 # ---- one run of each method ---------------------------------------------------------------------
 
-def run_fe(problem: str, element: float, shared: dict, out: Path, progress=True) -> dict:
+def run_fe(problem: str, element: float, shared: dict, store: RunStore, progress=True) -> dict:
     from continuum.fe import solver as fe
 
     scene = fe_scene(problem, element, shared)
-    r = fe.run(scene, out_dir=out, progress=progress)
+    r = store.run(scene, fe, progress)
     s = r.series
     row = {"method": "fe", "resolution": f"{scene.resolution.nx}x{scene.resolution.ny}", "dx": element,
            "N": r.resolution["elements"], "h": float("nan"), "wall_s": r.wall_seconds,
@@ -166,7 +167,7 @@ def run_fe(problem: str, element: float, shared: dict, out: Path, progress=True)
     return {"row": row, "curve": {"time": s["time"], "ball_vy": s["ball_vy"]}}
 
 
-def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: dict, out: Path, progress=True,
+def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: dict, store: RunStore, progress=True,
              extra=()) -> dict:
     from spam import solver
     from spam.core.result import SimulationError
@@ -174,7 +175,7 @@ def run_spam(problem: str, dx: float, h_dx: float, dt_dx: float, shared: dict, o
     scene = spam_scene(problem, dx, h_dx, dt_dx, shared, extra=extra)
     base = {"method": "spam", "resolution": f"dx={dx:g}", "dx": dx, "h": h_dx * dx}
     try:
-        r = solver.run(scene, out_dir=out, progress=progress)
+        r = store.run(scene, solver, progress)
     except SimulationError as exc:  # blown up: a row that says where and when; the last good state is on disk
         return {"row": {**base, "h_dx": h_dx, "N": int(np.prod(scene.initial.counts)), "status": f"blown up: {exc}",
                         "wall_s": float("nan"), "updates_per_second": float("nan"),
@@ -255,9 +256,11 @@ def score(rows: list[dict], curves: dict, problem: str) -> None:
 
 def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_element=None,
             t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
-            out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False, spam_set=()) -> dict:
+            out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False, spam_set=(),
+            earlier=()) -> dict:
     """FE at each element size in `fe_element` (the finest is the reference), then SPAM at each spacing dx and
-    each h/dx; rows written after each run (Ctrl-C keeps them)."""
+    each h/dx, each run kept in the run store out/runs (which reuses the runs it, or the stores `earlier`, hold
+    and resumes the stopped ones); rows written after each run (Ctrl-C keeps them)."""
     h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
     from comparisons.report import markdown_table, write_csv
     from spam.core.jsonio import write_json
@@ -265,6 +268,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    store = RunStore(out / "runs", earlier, echo)
     if t_end is None:
         t_end = 1.2 * t_load if problem == "tension" else 160.0
     shared = shared_load(problem, t_load, speed, t_end)
@@ -284,13 +288,13 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
 
     started = time.perf_counter()
     for element in fe_elements:
-        record(f"fe-{element:g}", run_fe(problem, element, shared, out / f"fe-{element:g}", progress))
+        record(f"fe-{element:g}", run_fe(problem, element, shared, store, progress))
     for dx in dxs:
         for h in h_dxs:
             tag = f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else "")
-            record(tag, run_spam(problem, dx, h, dt_dx, shared, out / tag, progress, spam_set))
+            record(tag, run_spam(problem, dx, h, dt_dx, shared, store, progress, spam_set))
     if threshold and problem == "penetration":
-        report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, out / "threshold", echo)
+        report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, store, echo)
         write_json(out / "comparison.json", report)
     from comparisons.figures.comparison_plots import comparison_plot
 
@@ -342,18 +346,17 @@ def perforation_threshold(perforates, low=0.25, high=1.0, tolerance=0.05):
     return {"threshold": 0.5 * (low + high), "uncertainty": 0.5 * (high - low), "history": history}
 
 
-def thresholds(dxs, h_dx, dt_dx, fe_element, t_end, out: Path, echo=print) -> list[dict]:
+def thresholds(dxs, h_dx, dt_dx, fe_element, t_end, store: RunStore, echo=print) -> list[dict]:
     """The perforation threshold speed of the FE run and of SPAM at each spacing."""
     def fe_perforates(v):
         shared = shared_load("penetration", 0.0, v, t_end)
-        return run_fe("penetration", fe_element, shared, out / f"fe-v{v:.4f}", False)["row"]["perforated"]
+        return run_fe("penetration", fe_element, shared, store, False)["row"]["perforated"]
 
     rows = [{"method": "fe", "dx": fe_element, **perforation_threshold(fe_perforates)}]
     for dx in dxs:
         def spam_perforates(v, dx=dx):
             shared = shared_load("penetration", 0.0, v, t_end)
-            return run_spam("penetration", dx, h_dx, dt_dx, shared, out / f"spam-dx{dx:g}-v{v:.4f}",
-                            False)["row"]["perforated"]
+            return run_spam("penetration", dx, h_dx, dt_dx, shared, store, False)["row"]["perforated"]
         rows.append({"method": "spam", "dx": dx, **perforation_threshold(spam_perforates)})
     for r in rows:
         echo(f"perforation threshold, {r['method']} dx = {r['dx']:g}: {r['threshold']:.3f} +- "

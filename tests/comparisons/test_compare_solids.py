@@ -92,3 +92,29 @@ def test_fragments_are_counted():
     block = np.array([(i, j) for i in range(10) for j in range(5)], dtype=float)
     assert pieces(block) == 1
     assert pieces(np.concatenate([block, block + [20.0, 0.0]])) == 2
+
+
+def test_a_comparison_run_again_reuses_its_runs(tmp_path, monkeypatch):
+    """`compare penetration` run again into its --out (--overwrite) runs neither method again: both runs come
+    from the run store and give the same rows; so do those a killed comparison left in its partial folder."""
+    import shutil
+
+    from comparisons.cli import main
+    from continuum.fe import solver as fe
+    from spam import solver
+
+    out = tmp_path / "pen"
+    argv = ["compare", "penetration", "--dx", "2", "--fe-element", "2", "--t-end", "20", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    first = json.loads((out / "comparison.json").read_text())["rows"]
+    for module in (fe, solver):
+        monkeypatch.setattr(module, "run", lambda *a, **k: pytest.fail("a run started"))
+    assert main(argv + ["--overwrite"]) == 0
+    assert json.loads((out / "comparison.json").read_text())["rows"] == first
+    killed = tmp_path / ".pen.partial-999999999"  # the folder of a comparison killed with its process (gone)
+    killed.mkdir()
+    shutil.move(out / "runs", killed / "runs")
+    shutil.rmtree(out)
+    assert main(argv) == 0
+    assert json.loads((out / "comparison.json").read_text())["rows"] == first
+    assert len(list((out / "runs").iterdir())) == 2
