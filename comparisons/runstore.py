@@ -74,7 +74,8 @@ class RunStore:
             own_copy(folder, place)
             self.echo(f"{scene.name}: resuming the stopped run {place.name} of the run store from its checkpoint")
             return module.run(scene, out_dir=place, progress=progress, resume=True, **given)
-        if folder != place:
+        if folder != place:  # taken over from an earlier store, in place of a stopped run that cannot resume
+            shutil.rmtree(place, ignore_errors=True)
             link_copy(folder, place)
         self.echo(f"{scene.name}: reusing the {status} run {place.name} of the run store")
         if status == "blown-up":
