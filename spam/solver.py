@@ -148,8 +148,10 @@ def steps_of(scene) -> int:
     return t.steps or int(round(t.t_end / t.dt))
 
 
-#: what the right-hand side carries from one step to the next besides the state y, kept in every checkpoint
-CARRIED = ("failed", "reflection_energy")
+#: what the right-hand side carries from one step to the next besides the state y, kept in every checkpoint and
+#: snapshot: the particles failed at the last evaluation, the mirrors' reflection energy, and a projectile's
+#: reference neighbour counts (spam/projectile.py; taken at the first observation, so a resumed run needs them)
+CARRIED = ("failed", "reflection_energy", "count0")
 
 
 def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_name="spam",
@@ -174,7 +176,7 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
         twin = lyapunov.Twin(scene.diagnostics.lyapunov, clock["y"].copy(), twin_model, twin_rates, step, dt)
 
     def carried():
-        return {name: getattr(rates, name) for name in CARRIED if hasattr(rates, name)}
+        return {name: getattr(rates, name) for name in CARRIED if getattr(rates, name, None) is not None}
 
     def checkpoint(n):
         result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **carried()})
