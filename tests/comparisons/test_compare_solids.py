@@ -118,3 +118,48 @@ def test_a_comparison_run_again_reuses_its_runs(tmp_path, monkeypatch):
     assert main(argv) == 0
     assert json.loads((out / "comparison.json").read_text())["rows"] == first
     assert len(list((out / "runs").iterdir())) == 2
+
+
+def test_a_killed_comparison_resumes_its_run_bit_for_bit(tmp_path):
+    """`compare penetration` killed (SIGKILL) after its particle run's first checkpoint, run again into the same
+    --out, takes the run over from the killed partial folder, continues it from the checkpoint and ends where the
+    uninterrupted comparison ends, bit for bit, with the same rows (one thread, no Verlet skin: see the README on
+    resume)."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    from spam.core.result import read_result
+    from tests.conftest import ROOT
+
+    def compare(out, wait=True):
+        argv = ["compare", "penetration", "--dx", "2", "--fe-element", "2", "--t-end", "100", "--quiet",
+                "--spam-set", "output.checkpoint_every=50", "--spam-set", "resolution.skin=0", "--out", str(out)]
+        proc = subprocess.Popen([sys.executable, "-m", "comparisons.cli", *argv], cwd=ROOT, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True,
+                                env=dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1"))
+        if wait:
+            assert proc.wait(timeout=600) == 0, proc.stdout.read()
+        return proc
+
+    proc = compare(tmp_path / "cut", wait=False)
+    deadline = time.time() + 300
+    while not list(tmp_path.glob(".cut.partial-*/runs/*/checkpoint.npz")):
+        assert proc.poll() is None and time.time() < deadline, "the comparison ended before the first checkpoint"
+        time.sleep(0.05)
+    proc.kill()
+    proc.wait(timeout=60)
+    said = compare(tmp_path / "cut").stdout.read()
+    assert "resuming the stopped run" in said
+    compare(tmp_path / "whole")
+    ends = []
+    for out in ("cut", "whole"):
+        (run,) = [f for f in (tmp_path / out / "runs").iterdir() if read_result(f)["solver"] == "spam"]
+        result = read_result(run)
+        ends.append((np.load(run / result["snapshots"][-1]["npz"])["y"], result))
+    assert np.array_equal(ends[0][0], ends[1][0]) and ends[0][1]["series"] == ends[1][1]["series"]
+    assert ends[0][1]["provenance"]["resumed"]["step"] >= 50
+    rows = [[{k: v for k, v in r.items() if k not in ("wall_s", "updates_per_second")} for r in
+             json.loads((tmp_path / out / "comparison.json").read_text())["rows"]] for out in ("cut", "whole")]
+    assert rows[0] == rows[1]
