@@ -194,8 +194,10 @@ def cmd_compare(args) -> int:
     for case in cases:  # every scene of the sweep validated before the grid runs
         case.scene(options)
     _threads(args.threads)
-    with Staged(out, keep=("cache",)) as tmp:  # the grid reference cached by code version is reused
-        report = rb.compare(cases, options, args.grid or 100, tmp, args.json, progress=not args.quiet)
+    staged = Staged(out, keep=("cache", "runs"))  # the grid reference cached by code version and the run store
+    with staged as tmp:
+        report = rb.compare(cases, options, args.grid or 100, tmp, args.json, progress=not args.quiet,
+                            earlier=staged.left_over("runs"))
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 
@@ -227,9 +229,11 @@ def compare_solid(args, out: Path) -> int:
         for h in h_dxs:
             solids.spam_scene(args.problem, dx, h, dt_dx, shared, extra=spam_set)
     _threads(args.threads)
-    with Staged(out) as tmp:
+    staged = Staged(out, keep=("runs",))
+    with staged as tmp:
         report = solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
-                                progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set)
+                                progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set,
+                                earlier=staged.left_over("runs"))
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 
