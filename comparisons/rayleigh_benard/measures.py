@@ -117,6 +117,12 @@ def roll_shift(vy_spam, grid: GridReference) -> float:
     return float(np.mean(np.abs(ours - theirs))) if ours.size == theirs.size else float("nan")
 
 
+def last_fifth(times, t_end: float):
+    """Which of `times` lie in the last fifth of a run ending at `t_end` (to round-off: a snapshot on 0.8 t_end
+    belongs to it)."""
+    return np.asarray(times) >= 0.8 * t_end * (1.0 - 1e-9)
+
+
 def window_measures(rates, states, grid: GridReference, scale: float) -> dict:
     """The field errors of the time mean over the states (time, y) of the run's last fifth, each f0-averaged onto
     the grid's nodes, and how far the snapshots stray from that mean (RMS over the snapshots, relative to the
@@ -142,7 +148,7 @@ def kinetic_energy_measures(t_book, ke, grid: GridReference, start: str) -> dict
     history = np.full_like(ke, grid.ke_book) if start == "grid" else \
         np.interp(t_book, grid.time, grid.ke_history_book)
     grid_steady = start == "grid" or t_book[-1] >= grid.final.get("steady_at", float("inf"))
-    tail = t_book >= 0.8 * t_book[-1]
+    tail = last_fifth(t_book, t_book[-1])
     return {"ke_book": float(ke[-1]), "ke_error": float(ke[-1] / history[-1] - 1.0),
             "ke_error_converged": float(ke[-1] / grid.ke_limit - 1.0) if grid_steady else float("nan"),
             "ke_drift": float((ke[-1] - ke[tail][0]) / grid.ke_book),

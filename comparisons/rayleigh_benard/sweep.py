@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kinetic_energy_measures, sampling_floor, \
-    spam_on_grid, wall_measures, window_measures
+from comparisons.rayleigh_benard.measures import compare_fields, from_grid, kinetic_energy_measures, last_fifth, \
+    sampling_floor, spam_on_grid, wall_measures, window_measures
 from comparisons.rayleigh_benard.reference import GridReference, grid_reference
 from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, work_precision
 from comparisons.rayleigh_benard.scaling import H0, M0, box_height, joint_h, rb_n, spam_scene
@@ -131,7 +131,7 @@ def run_spam(case: Case, grid: GridReference, options: Options = Options(), stor
     ke = kinetic / s["mass"][-1] * M0
     fields = spam_on_grid(result.on_grid, grid, scale)
     window = [(snap["time"], result.snapshot_arrays(i)["y"]) for i, snap in enumerate(result.snapshots)
-              if snap["time"] >= 0.8 * time[-1]]
+              if last_fifth(snap["time"], time[-1])]
     # the rest state's wall heat W kappa Delta T / H, kappa = rho c_v D_T, unit mean density, c_v = 1, W = 2 H
     rest_heat = 2.0 * scene.effects.heat_conduction.D_T * grid.final.get("delta_T", 1.0)
     row = {
@@ -144,7 +144,7 @@ def run_spam(case: Case, grid: GridReference, options: Options = Options(), stor
         **window_measures(result.rates, window, grid, scale),
         **sampling_floor(result.rates, result.state, time[-1], grid, scale),
         **moment_errors(result.rates, result.state, time[-1]),
-        **wall_measures(s, t_b >= 0.8 * t_b[-1], rest_heat),
+        **wall_measures(s, last_fifth(t_b, t_b[-1]), rest_heat),
         "wall_seconds": result.wall_seconds,
         "particle_updates_per_second": result.counters["particle_updates_per_second"],
         "git": git_revision(),
@@ -327,7 +327,7 @@ def rescore(out: Path, progress: bool = True, echo=print) -> dict:
         t = float(state["time"])
         row.update(compare_fields(spam_on_grid(ParticleSampler(rates, state["y"], t), grid, H0 / H), grid))
         window = [(snap["time"], np.load(folder / snap["npz"])["y"]) for snap in run["snapshots"]
-                  if snap["time"] >= 0.8 * t]
+                  if last_fifth(snap["time"], t)]
         row.update(window_measures(rates, window, grid, H0 / H))
         row.update(sampling_floor(rates, state["y"], t, grid, H0 / H))
         row.update(moment_errors(rates, state["y"], t))
