@@ -9,6 +9,11 @@ same term on the run's start.
   really have.
 
     python -m comparisons.diagnose runs/readme/compare-N-recommended
+
+and, for the reference itself, the grid's own field error: other grid levels interpolated onto the 100 x 50
+reference's nodes, with the positions of their roll boundaries,
+
+    python -m comparisons.diagnose --grid-levels 50 200
 """
 
 from __future__ import annotations
@@ -71,10 +76,45 @@ def diagnose(out: Path, echo=print) -> list[dict]:
     return rows
 
 
+def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cache"), echo=print) -> list[dict]:
+    """The steady grid at each of `levels` (zones across) against the `reference` level the comparison uses: the
+    same field errors as a SPAM run's (the level's bilinear fields at the reference's nodes) and where the rolls
+    meet at mid-height."""
+    from comparisons.rayleigh_benard import compare_fields, grid_reference, roll_boundaries
+    from comparisons.report import markdown_table
+
+    base = grid_reference(sides, reference, cache=cache, progress=False)
+    gx, gy = base.nodes()
+    points = np.column_stack([gx.ravel(), gy.ravel()])
+    rows = []
+    for nx in sorted({reference, *levels}):
+        grid = grid_reference(sides, nx, cache=cache, progress=False)
+        f = grid.on_grid(points)
+        errors = compare_fields([f[name].reshape(gx.shape) for name in ("velocity_x", "velocity_y", "temperature")],
+                                base)
+        x, y = grid.nodes()
+        mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+        rows.append({"zones": f"{grid.nx} x {grid.ny}", "ke_book": grid.ke_book, **errors,
+                     "roll_boundaries": " ".join(f"{b:.3f}" for b in roll_boundaries(grid.fields()[1][mid], x[mid])),
+                     "wall_seconds": grid.wall_seconds})
+    echo(markdown_table(rows))
+    return rows
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m comparisons.diagnose", description=__doc__.split("\n\n")[0])
-    p.add_argument("out", help="folder of a finished `spamcv compare rayleigh-benard` run")
-    diagnose(Path(p.parse_args(argv).out))
+    p.add_argument("out", nargs="?", help="folder of a finished `spamcv compare rayleigh-benard` run")
+    p.add_argument("--grid-levels", type=int, nargs="+", metavar="NX",
+                   help="instead: the grid's own field error at these levels (zones across) against 100 x 50")
+    args = p.parse_args(argv)
+    if args.grid_levels:
+        if any(nx < 10 or nx % 2 for nx in args.grid_levels):
+            p.error(f"option --grid-levels: {args.grid_levels} must be even zone counts of at least 10")
+        grid_levels(args.grid_levels)
+    elif args.out:
+        diagnose(Path(args.out))
+    else:
+        p.error("give the folder of a finished comparison, or --grid-levels")
     return 0
 
 

@@ -94,7 +94,7 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
     return {"velocity_l2": float(np.sqrt(np.sum((sx - vx) ** 2 + (sy - vy) ** 2) / np.sum(vx ** 2 + vy ** 2))),
             "temperature_l2": float(np.sqrt(np.mean((sT - T) ** 2)) / dT),
             "ke_field_book": float(smooth * M0), "ke_field_error": float(smooth / grid.ke_per_mass - 1.0),
-            "roll_shift": roll_shift(sy, grid)}
+            "roll_shift": roll_shift(sy, grid), "velocity_l2_aligned": aligned_velocity_l2(sx, sy, grid)}
 
 
 def roll_boundaries(vy, x) -> np.ndarray:
@@ -105,15 +105,39 @@ def roll_boundaries(vy, x) -> np.ndarray:
     return at[(at > x[0] + 2.0) & (at < x[-1] - 2.0)]
 
 
+def _boundaries(vy_spam, grid: GridReference):
+    """(SPAM's, the grid's) roll boundaries at mid-height."""
+    gx, gy = grid.nodes()
+    mid = int(np.argmin(np.abs(gy[:, 0] - 0.5 * (gy[0, 0] + gy[-1, 0]))))
+    return roll_boundaries(vy_spam[mid], gx[mid]), roll_boundaries(grid.fields()[1][mid], gx[mid])
+
+
+def aligned_velocity_l2(vx_spam, vy_spam, grid: GridReference) -> float:
+    """The velocity L2 error against the grid's flow with its rolls moved onto SPAM's boundaries: x is mapped
+    piecewise linearly (walls fixed, each grid roll boundary onto SPAM's) and the grid's stream function carried
+    along, psi(x, y) = psi_g(x_g(x), y), so v_x is unchanged and v_y scales by dx_g/dx. What is left is the error
+    that the rolls' position does not explain; NaN when the numbers of rolls differ."""
+    ours, theirs = _boundaries(vy_spam, grid)
+    if ours.size != theirs.size:
+        return float("nan")
+    gx, gy = grid.nodes()
+    knots, knots_grid = ([gx[0, 0], *b, gx[0, -1]] for b in (ours, theirs))
+    x_grid = np.interp(gx, knots, knots_grid)
+    piece = np.clip(np.searchsorted(knots, gx, side="right") - 1, 0, len(knots) - 2)
+    stretch = (np.diff(knots_grid) / np.diff(knots))[piece]  # dx_g/dx on each piece
+    f = grid.on_grid(np.column_stack([x_grid.ravel(), gy.ravel()]))
+    wx, wy = f["velocity_x"].reshape(gx.shape), f["velocity_y"].reshape(gx.shape) * stretch
+    vx, vy, _ = grid.fields()
+    return float(np.sqrt(np.sum((vx_spam - wx) ** 2 + (vy_spam - wy) ** 2) / np.sum(vx ** 2 + vy ** 2)))
+
+
 def roll_shift(vy_spam, grid: GridReference) -> float:
     """The mean distance (book lengths) between the SPAM flow's and the grid's roll boundaries at mid-height; NaN
     when the two flows have different numbers of rolls. The boundaries' positions are a slow mode of the
     convection (the rolls' widths relax on the diffusion time H^2/nu), so a small difference of the physics can
     move them far; a shifted boundary alone gives a velocity error of order its shift over the width of the
     up-flow there."""
-    gx, gy = grid.nodes()
-    mid = int(np.argmin(np.abs(gy[:, 0] - 0.5 * (gy[0, 0] + gy[-1, 0]))))
-    ours, theirs = roll_boundaries(vy_spam[mid], gx[mid]), roll_boundaries(grid.fields()[1][mid], gx[mid])
+    ours, theirs = _boundaries(vy_spam, grid)
     return float(np.mean(np.abs(ours - theirs))) if ours.size == theirs.size else float("nan")
 
 
@@ -136,7 +160,7 @@ def window_measures(rates, states, grid: GridReference, scale: float) -> dict:
     spread = np.mean([np.sum((f[0] - mean[0]) ** 2 + (f[1] - mean[1]) ** 2) for f in field_sets])
     errors = compare_fields(mean, grid)
     return {**{f"{name}_mean": errors[name] for name in ("velocity_l2", "temperature_l2", "ke_field_error",
-                                                          "roll_shift")},
+                                                          "roll_shift", "velocity_l2_aligned")},
             "velocity_fluctuation": float(np.sqrt(spread / np.sum(vx ** 2 + vy ** 2))),
             "window_snapshots": len(field_sets)}
 

@@ -92,15 +92,25 @@ def test_window_measures_separate_noise_from_the_mean(grid):
 
 
 def test_roll_shift_measures_where_the_rolls_meet(grid):
-    """The grid's own flow has no roll shift; stretched about the box's centre by 4 %, its two roll boundaries
-    (at x = 24.65 and 75.35 of the book's 100 x 50 box) move out by 4 % of their distance 25.35 from it."""
+    """The grid's own flow has no roll shift. Warped so that its side rolls are 1 book length narrower (x mapped
+    piecewise linearly, walls fixed, the stream function carried along), its boundaries at x = 24.65 and 75.35
+    move by 1 and its velocity differs from the grid's by 3.4 % (L2): a roll shift alone is an error of that size.
+    The aligned error, which moves the grid's rolls back onto the warped ones, is left with the interpolation's
+    0.1 %."""
+    vx, vy, T = grid.fields()
     assert rb.compare_fields(grid.fields(), grid)["roll_shift"] == 0.0
     gx, gy = grid.nodes()
-    stretched = grid.on_grid(np.column_stack([(50.0 + (gx - 50.0) / 1.04).ravel(), gy.ravel()]))
-    vy = stretched["velocity_y"].reshape(gx.shape)
-    boundary = rb.roll_boundaries(grid.fields()[1][gy.shape[0] // 2], gx[0])
+    boundary = rb.roll_boundaries(vy[gy.shape[0] // 2], gx[0])
     assert boundary == pytest.approx([24.65, 75.35], abs=0.01)
-    assert rb.roll_shift(vy, grid) == pytest.approx(0.04 * (50.0 - boundary[0]), rel=0.01)
+    knots, knots_grid = [0.0, boundary[0] - 1.0, boundary[1] + 1.0, 100.0], [0.0, *boundary, 100.0]
+    piece = np.clip(np.searchsorted(knots, gx, side="right") - 1, 0, 2)
+    f = grid.on_grid(np.column_stack([np.interp(gx, knots, knots_grid).ravel(), gy.ravel()]))
+    warped = [f["velocity_x"].reshape(gx.shape),
+              f["velocity_y"].reshape(gx.shape) * (np.diff(knots_grid) / np.diff(knots))[piece], T]
+    errors = rb.compare_fields(warped, grid)
+    assert errors["roll_shift"] == pytest.approx(1.0, abs=0.05)
+    assert errors["velocity_l2"] == pytest.approx(0.034, abs=0.002)
+    assert errors["velocity_l2_aligned"] < 0.002
 
 
 def test_observed_order_and_floor():
