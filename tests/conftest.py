@@ -1,6 +1,8 @@
-"""Shared test helpers: reference numbers from data/reference, scene loading with overrides."""
+"""Shared test helpers: reference numbers from data/reference, scene loading with overrides, killing a run at its
+first checkpoint."""
 
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -17,3 +19,14 @@ def book():
 
 def scene_path(name: str) -> Path:
     return SCENES / name
+
+
+def kill_at_first_checkpoint(proc, folder: Path, pattern: str, seconds: float = 300.0):
+    """SIGKILL the process `proc` as soon as a file matching `pattern` (a glob below `folder`, its checkpoint)
+    appears; fails if it ends first or nothing appears within `seconds`."""
+    deadline = time.time() + seconds
+    while not list(folder.glob(pattern)):
+        assert proc.poll() is None and time.time() < deadline, "the run ended before its first checkpoint"
+        time.sleep(0.05)
+    proc.kill()
+    proc.wait(timeout=60)

@@ -5,12 +5,11 @@ import json
 import os
 import subprocess
 import sys
-import time
 
 import numpy as np
 
 from spam.core.result import read_result
-from tests.conftest import ROOT
+from tests.conftest import ROOT, kill_at_first_checkpoint
 
 SMALL = ["verify-shear-wave", "--set", "initial.counts=[12, 12]", "--set", "domain.upper=[12.0, 12.0]",
          "--set", "initial.velocity='random'", "--set", "initial.velocity_amplitude=0.1",
@@ -35,13 +34,8 @@ def _final_state(out):
 
 def test_a_killed_run_resumes_bit_for_bit(tmp_path):
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    proc = _cli("run", *SMALL, "--out", str(cut), wait=False)
-    deadline = time.time() + 300
-    while not list(tmp_path.glob(".cut.partial-*/checkpoint.npz")):
-        assert proc.poll() is None and time.time() < deadline, "the run ended before its first checkpoint"
-        time.sleep(0.05)
-    proc.kill()
-    proc.wait(timeout=60)
+    kill_at_first_checkpoint(_cli("run", *SMALL, "--out", str(cut), wait=False), tmp_path,
+                             ".cut.partial-*/checkpoint.npz")
     (partial,) = tmp_path.glob(".cut.partial-*")
     assert read_result(partial)["status"] == "killed"
     _cli("run", "--resume", str(cut))

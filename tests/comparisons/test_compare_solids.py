@@ -128,10 +128,9 @@ def test_a_killed_comparison_resumes_its_run_bit_for_bit(tmp_path):
     import os
     import subprocess
     import sys
-    import time
 
     from spam.core.result import read_result
-    from tests.conftest import ROOT
+    from tests.conftest import ROOT, kill_at_first_checkpoint
 
     def compare(out, wait=True):
         argv = ["compare", "penetration", "--dx", "2", "--fe-element", "2", "--t-end", "100", "--quiet",
@@ -143,13 +142,7 @@ def test_a_killed_comparison_resumes_its_run_bit_for_bit(tmp_path):
             assert proc.wait(timeout=600) == 0, proc.stdout.read()
         return proc
 
-    proc = compare(tmp_path / "cut", wait=False)
-    deadline = time.time() + 300
-    while not list(tmp_path.glob(".cut.partial-*/runs/*/checkpoint.npz")):
-        assert proc.poll() is None and time.time() < deadline, "the comparison ended before the first checkpoint"
-        time.sleep(0.05)
-    proc.kill()
-    proc.wait(timeout=60)
+    kill_at_first_checkpoint(compare(tmp_path / "cut", wait=False), tmp_path, ".cut.partial-*/runs/*/checkpoint.npz")
     said = compare(tmp_path / "cut").stdout.read()
     assert "resuming the stopped run" in said
     compare(tmp_path / "whole")
