@@ -80,7 +80,7 @@ class RunStore:
         self.echo(f"{scene.name}: reusing the {status} run {place.name} of the run store")
         if status == "blown-up":
             stored = Result.read(place, scene)
-            raise SimulationError(stopped_message(stored.solver, stored.final))
+            raise SimulationError(stopped_message(stored.solver, stored.final), stored.final)
         return module.stored(scene, place, **given) if hasattr(module, "stored") else Result.read(place, scene)
 
 

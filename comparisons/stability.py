@@ -1,4 +1,4 @@
-"""`spamcv stability`: the hard cases of chapters 6-8 in one table [book 6.8, 6.11, 7.8, 8.3, 8.4].
+"""`spamcv stability`: the hard cases of chapters 5-9 in one table [book 5.10, 6.8, 6.11, 7.8, 8.3, 8.4, 9.10, 9.11].
 
 One row per run: the verdict (stable, unstable, interpenetrating, ...) beside the book's, the time reached
 against the time asked, the energy and momentum errors (max |E - E0| / |E0|, max |P - P0| / M; fixed scatterers
@@ -134,7 +134,40 @@ def _fe_penetration(quick: bool):
                "measure": f"eroded mass {f['eroded_mass']:.3g}, ball speed {abs(f['ball_vy']):.3g} at the end"}
 
 
-GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift, _md_penetration, _fe_penetration)
+def _rayleigh_benard(quick: bool):
+    """Fig. 5.12's hard case [book 5.10]: N = 5000, h/dx = 3, from the book's initial rolls to t = 5000 with each
+    mirror, under the book's particle scheme and the convection remedies (spam/remedies.py); quick: N = 450 to
+    t = 300. The walls pass heat and work, so the energy error is the wall budget's residual over the floor's
+    heat (spam.diagnostics:energy_budget); the book's mirrors push, so momentum is not conserved."""
+    from comparisons.rayleigh_benard import H0, M0, box_height, rb_n, spam_scene
+    from spam import solver
+    from spam.diagnostics import energy_budget
+
+    N, t_book = (450, 300.0) if quick else (5000, 5000.0)
+    scale = H0 / box_height(N)
+    schemes = (("static", "book"), ("static", "recommended+shifting"), ("dynamic", "book"), ("dynamic", "shifting"),
+               ("dynamic", "recommended+shifting"))
+    for walls, remedy in schemes:
+        scene = spam_scene(N, 3.0, walls, t_book=t_book, remedy=remedy)
+        case = f"Fig. 5.12, {walls} mirror, {remedy}, N = {rb_n(N)}"
+        try:
+            r = solver.run(scene, progress=not quick)
+        except SimulationError as exc:
+            yield {"case": case, "book": "5.10", "book verdict": "stable", "ours": "blown-up",
+                   "t reached / asked": f"{exc.final.get('time', float('nan')) * scale:.4g} / {t_book:.4g}",
+                   "dt": scene.time.dt, "measure": str(exc)}
+            continue
+        budget = energy_budget(r.series)
+        ke = r.series["kinetic_energy"][-1] / r.series["mass"][-1] * M0
+        yield {"case": case, "book": "5.10", "book verdict": "stable", "ours": "stable",
+               "t reached / asked": f"{r.series['time'][-1] * scale:.4g} / {t_book:.4g}",
+               "energy error": abs(budget["residual"]) / abs(budget["heat_y_lower"]),
+               "momentum error": "walls push", "dt": r.resolution["dt"], "wall s": round(r.wall_seconds, 1),
+               "measure": f"KE {ke:.3g} at the end (book units; the grid's steady 25.6)"}
+
+
+GROUPS = (_lattices, _tensile, _expansion, _lyapunov, _drift, _md_penetration, _fe_penetration,
+          _rayleigh_benard)
 
 
 def stability_table(quick: bool, out: Path) -> list[dict]:

@@ -2,6 +2,7 @@
 asked and the conservation errors, written to CSV and JSON (here the free-expansion group, book 7.8 and 8.4)."""
 
 import json
+import math
 
 from comparisons import stability
 
@@ -45,3 +46,17 @@ def test_fast_balls_tangle_no_finite_element(tmp_path, monkeypatch):
     assert [r["ours"] for r in rows] == ["stable", "stable"]
     assert all(r["energy error"] < 0.02 for r in rows)
     assert all(r["t reached / asked"].split(" / ")[0] == r["t reached / asked"].split(" / ")[1] for r in rows)
+
+
+def test_the_rayleigh_benard_rows_run_every_mirror_and_scheme(tmp_path, monkeypatch):
+    """Fig. 5.12's hard case in its quick form (N = 450 to t = 300 from the book's initial rolls): each mirror
+    under the book's scheme and the remedies reaches the end; the book scheme's wall budget closes to 5 % (sampled
+    once per book time unit); shifting gives up exact energy conservation (README), so its rows only report it."""
+    monkeypatch.setattr(stability, "GROUPS", (stability._rayleigh_benard,))
+    rows = stability.stability_table(quick=True, out=tmp_path)
+    assert [r["case"].split(", ")[1:3] for r in rows] == [
+        ["static mirror", "book"], ["static mirror", "recommended+shifting"], ["dynamic mirror", "book"],
+        ["dynamic mirror", "shifting"], ["dynamic mirror", "recommended+shifting"]]
+    assert all(r["ours"] == "stable" and r["t reached / asked"] == "300 / 300" for r in rows)
+    assert all(r["energy error"] < 0.05 for r in rows if r["case"].endswith("book, N = 450"))
+    assert all(math.isfinite(r["energy error"]) for r in rows)

@@ -141,7 +141,7 @@ def _observation(result, stepper, schedule, clock, step, good, problem):
         result.final = {"error": problem, "step": step, "time": stepper.clock()}
         result.wall_seconds = clock.total()
         stepper.save(good[0], "last_good", good[1])
-        raise SimulationError(stopped_message(result.solver, result.final))
+        raise SimulationError(stopped_message(result.solver, result.final), result.final)
     result.record({"step": step, **row})
     good = (step, stepper.state())
     now = _time.perf_counter()

@@ -23,7 +23,12 @@ CHECKPOINT = "checkpoint.npz"
 
 
 class SimulationError(RuntimeError):
-    """A run stopped because its state stopped being physical (NaN, negative density, tangled element)."""
+    """A run stopped because its state stopped being physical (NaN, negative density, tangled element); `final`
+    holds what the run's result says about it (error, step, time), when a run raised it."""
+
+    def __init__(self, message: str, final: dict | None = None):
+        super().__init__(message)
+        self.final = final or {}
 
 
 def _write_text(path: Path, text: str):
