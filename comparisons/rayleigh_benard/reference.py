@@ -13,6 +13,9 @@ import numpy as np
 from comparisons.rayleigh_benard.scaling import M0, SCENES
 from spam.core.result.provenance import REPO, code_version
 
+#: the grid's convergence study, stored (not run by a comparison)
+STUDY = Path("data") / "reference" / "book-5.10-fd-converged.json"
+
 
 @dataclass
 class GridReference:
@@ -67,7 +70,7 @@ class GridReference:
 
 def converged_reference(sides: str) -> dict:
     """The convergence study's entry for the 5.10 grid (per-level rows and Richardson limits), if recorded."""
-    path = REPO / "data" / "reference" / "book-5.10-fd-converged.json"
+    path = REPO / STUDY
     if not path.is_file():
         return {}
     return json.loads(path.read_text())["cases"].get(f"5.10-{sides}", {})

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from comparisons.convergence import observed_order, verdict
-from comparisons.rayleigh_benard.reference import GridReference
+from comparisons.rayleigh_benard.reference import STUDY, GridReference
 from comparisons.rayleigh_benard.scaling import joint_h
 
 COLUMNS = ("scene", "solver", "remedy", "integrator", "walls", "sides", "start", "N", "h_dx", "neighbours", "t_book",
@@ -28,19 +28,28 @@ SHOWN = ("solver", "remedy", "integrator", "walls", "start", "N", "h_dx", "neigh
 
 def work_precision(rows: list[dict], grid: GridReference) -> list[dict]:
     """Error against wall time for every SPAM row and every grid level of the convergence study, error being the
-    KE's distance from the grid's Richardson limit, cheapest first."""
-    table = [{"solver": r["solver"], "run": f"N = {r['N']}, h/dx = {r['h_dx']:g}, {r['walls']}, from {r['start']}, "
-                                             f"{r.get('integrator', 'rk4')}, dt = {r['dt']:g}",
-              "wall_seconds": r["wall_seconds"], "ke_error": abs(r["ke_error_converged"]),
-              "velocity_l2": r["velocity_l2"]} for r in rows if r["solver"] == "spam"]
+    KE's distance from the grid's Richardson limit, cheapest first. `wall_seconds` is the run's own cost,
+    `wall_seconds_with_start` adds what its start cost: the grid reference's run for a SPAM run started from the
+    grid, the coarser levels for a level of the study (each started from the coarser level's steady state).
+    `source` says whether the row was measured by this comparison or read from the stored study."""
+    table = [{"solver": r["solver"], "source": "measured",
+              "run": f"N = {r['N']}, h/dx = {r['h_dx']:g}, {r.get('integrator', 'rk4')}, {r.get('remedy', 'book')}, "
+                     f"{r['walls']}, from {r['start']}, dt = {r['dt']:g}",
+              "wall_seconds": r["wall_seconds"],
+              "wall_seconds_with_start": r["wall_seconds"] + (grid.wall_seconds if r["start"] == "grid" else 0.0),
+              "ke_error": abs(r["ke_error_converged"]), "velocity_l2": r["velocity_l2"]}
+             for r in rows if r["solver"] == "spam"]
     limit = grid.ke_limit
-    for lv in grid.converged.get("levels", []):
-        table.append({"solver": "fd", "run": f"{lv['nx']} x {lv['ny']} zones (started from the coarser level)",
-                      "wall_seconds": lv["wall_seconds"], "ke_error": abs(lv["kinetic_energy"] / limit - 1.0),
-                      "velocity_l2": float("nan")})
-    table.append({"solver": "fd", "run": f"{grid.nx} x {grid.ny} zones from rest (the reference)",
-                  "wall_seconds": grid.wall_seconds, "ke_error": abs(grid.ke_book / limit - 1.0),
-                  "velocity_l2": 0.0})
+    spent = 0.0
+    for lv in sorted(grid.converged.get("levels", []), key=lambda lv: lv["nx"]):
+        spent += lv["wall_seconds"]
+        table.append({"solver": "fd", "source": f"stored: {STUDY}",
+                      "run": f"{lv['nx']} x {lv['ny']} zones (started from the coarser level)",
+                      "wall_seconds": lv["wall_seconds"], "wall_seconds_with_start": spent,
+                      "ke_error": abs(lv["kinetic_energy"] / limit - 1.0), "velocity_l2": float("nan")})
+    table.append({"solver": "fd", "source": "measured", "run": f"{grid.nx} x {grid.ny} zones from rest (the reference)",
+                  "wall_seconds": grid.wall_seconds, "wall_seconds_with_start": grid.wall_seconds,
+                  "ke_error": abs(grid.ke_book / limit - 1.0), "velocity_l2": 0.0})
     return sorted(table, key=lambda r: r["wall_seconds"])
 
 
