@@ -1,11 +1,13 @@
 """One way to draw and save a book figure: `curves` for line plots, `save` for any figure (the PNG, and beside it
-the CSV of the numbers behind it); `comparisons.figures.make` adds the figure's summary.json."""
+the CSV of the numbers behind it), `signed_axis` for a quantity whose sign matters;
+`comparisons.figures.make` adds the figure's summary.json."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -40,3 +42,12 @@ def curves(path, lines: dict, xlabel: str, ylabel: str, title: str = "", rows=No
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.legend(**(legend or {}))
     save(fig, path, rows)
+
+
+def signed_axis(ax, values):
+    """A symmetric-log y axis for signed `values`, linear within the smallest nonzero |value| of them, with the
+    zero line: a sign change shows, as it does not on a log axis of |value|."""
+    nonzero = np.abs(np.asarray(values, dtype=float))
+    nonzero = nonzero[np.isfinite(nonzero) & (nonzero > 0)]
+    ax.set_yscale("symlog", linthresh=nonzero.min() if nonzero.size else 1.0)
+    ax.axhline(0.0, color="k", lw=0.6)
