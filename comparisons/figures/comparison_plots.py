@@ -46,6 +46,11 @@ def ke_histories(path, grid_history, grid_label: str, histories: dict, title: st
     return fig
 
 
+def _kind(row: dict) -> str:
+    """The KINDS entry of a work-precision row."""
+    return "stored" if row["source"].startswith("stored") else row["solver"]
+
+
 def work_precision_plot(path, table: list[dict]):
     """Error against wall time of the rows of the work-precision table (`report.work_precision`): filled at the
     cost including the start the run needed, open at the run's own cost where that is less (joined by a dotted
@@ -54,7 +59,7 @@ def work_precision_plot(path, table: list[dict]):
     fig, (ax, key) = plt.subplots(1, 2, figsize=(13, 5.5), width_ratios=(3, 2))
     shown = [r for r in table if r["ke_error"] > 0]
     for kind, (marker, colour, name) in KINDS.items():
-        pts = [r for r in shown if kind == ("stored" if r["source"].startswith("stored") else r["solver"])]
+        pts = [r for r in shown if _kind(r) == kind]
         if not pts:
             continue
         ax.loglog([r["wall_seconds_with_start"] for r in pts], [r["ke_error"] for r in pts], marker, color=colour,
@@ -70,7 +75,7 @@ def work_precision_plot(path, table: list[dict]):
         ax.annotate(str(number), (r["wall_seconds_with_start"], r["ke_error"]), xytext=(4, 3),
                     textcoords="offset points", fontsize=7)
         start = r["wall_seconds_with_start"] - r["wall_seconds"]
-        lines.append(f"{number}. {r['run']}{', stored' if r['source'].startswith('stored') else ''}: "
+        lines.append(f"{number}. {r['run']}{', stored' if _kind(r) == 'stored' else ''}: "
                      f"{r['wall_seconds']:.3g} s" + (f" + {start:.3g} s for its start" if start > 0 else ""))
     ax.set(xlabel="wall seconds, including the start each run needed (open: the run alone)",
            ylabel="|KE / KE_limit - 1| (KE_limit: the grid study's Richardson limit)",
@@ -138,6 +143,8 @@ def comparison_plot(out: Path, problem: str, rows: list[dict], curves: dict, qua
     values = []
     for method, marker in (("fe", "s"), ("spam", "o")):
         pts = [r for r in rows if r["method"] == method and np.isfinite([r["wall_s"], r.get(diff, np.nan)]).all()]
+        if not pts:  # every run of the method blew up
+            continue
         b.plot([r["wall_s"] for r in pts], [r[diff] for r in pts], marker, ls="none", label=method.upper())
         for r in pts:
             label = (f"dx = {r['dx']:g}, h/dx = {r['h_dx']:g}, N = {r['N']}" if method == "spam" else
