@@ -153,6 +153,7 @@ def comparison_plot(out: Path, problem: str, rows: list[dict], curves: dict, qua
         values += [r[diff] for r in pts]
     b.set_xscale("log")
     signed_axis(b, values)
+    b.margins(0.15)  # room for the labels
     b.set(xlabel="wall time [s]", ylabel=f"{quantity}: SPAM - FE (finest mesh), signed",
           title="difference against cost")
     b.legend()
