@@ -54,15 +54,16 @@ def work_precision(rows: list[dict], grid: GridReference) -> list[dict]:
 
 
 def _lines_of_runs(spam: list[dict]) -> dict:
-    """The SPAM rows grouped by line of runs: (kind, walls, start, what is fixed) -> rows, kind 'N' (fixed h/dx),
-    'h' (fixed N) or 'joint'; only lines of two runs or more, along which N (N sweep) or h/dx (h sweep) takes two
-    values or more."""
+    """The SPAM rows grouped by line of runs: (kind, walls, start, scheme, what is fixed) -> rows, kind 'N' (fixed
+    h/dx), 'h' (fixed N) or 'joint', scheme the remedy and integrator (a line never mixes two particle schemes);
+    only lines of two runs or more, along which N (N sweep) or h/dx (h sweep) takes two values or more."""
     groups = {}
     for r in spam:
-        groups.setdefault(("N", r["walls"], r["start"], r["h_dx"]), []).append(r)
-        groups.setdefault(("h", r["walls"], r["start"], r["N"]), []).append(r)
+        line = (r["walls"], r["start"], f"{r.get('remedy', 'book')}, {r.get('integrator', 'rk4')}")
+        groups.setdefault(("N", *line, r["h_dx"]), []).append(r)
+        groups.setdefault(("h", *line, r["N"]), []).append(r)
         if abs(r["h_dx"] - joint_h(r["N"])) < 1e-9:
-            groups.setdefault(("joint", r["walls"], r["start"], None), []).append(r)
+            groups.setdefault(("joint", *line, None), []).append(r)
     swept = {"N": "N", "h": "h_dx"}
     return {key: members for key, members in groups.items() if len(members) >= 2 and
             (key[0] not in swept or len({m[swept[key[0]]] for m in members}) >= 2)}
@@ -72,7 +73,8 @@ def fits(rows: list[dict]) -> list[dict]:
     """Observed orders of each error measure along each line of runs at fixed h/dx (the N sweep), fixed N (the h
     sweep, order in h/dx) and on the joint path (neighbours ~ N^(1/2))."""
     out = []
-    for (kind, walls, start, fixed), members in _lines_of_runs([r for r in rows if r["solver"] == "spam"]).items():
+    lines = _lines_of_runs([r for r in rows if r["solver"] == "spam"])
+    for (kind, walls, start, scheme, fixed), members in lines.items():
         x = [math.sqrt(m["N"]) if kind != "h" else m["h_dx"] for m in members]
         label = f"N sweep at h/dx = {fixed:g}" if kind == "N" else f"h sweep at N = {fixed}" if kind == "h" else \
             "joint N, h path"
@@ -82,7 +84,7 @@ def fits(rows: list[dict]) -> list[dict]:
             if not all(math.isfinite(v) for v in values):  # rows scored before the measure existed
                 continue
             fit = observed_order(x, values)
-            out.append({"sweep": f"{label}, {walls}, from {start}", "measure": measure, **fit,
-                        "statement": verdict(f"{measure} ({label}, {walls})", fit).replace(
+            out.append({"sweep": f"{label}, {walls}, from {start}, {scheme}", "measure": measure, **fit,
+                        "statement": verdict(f"{measure} ({label}, {walls}, {scheme})", fit).replace(
                             "in N^(1/2)", "in h/dx" if kind == "h" else "in N^(1/2)")})
     return out

@@ -235,6 +235,20 @@ def test_fits_report_the_joint_path():
     assert len(joint) == 1 and abs(joint[0]["order"] - 1.0) < 1e-9
 
 
+def test_fits_keep_each_particle_scheme_on_its_own_line():
+    """An N sweep of two remedies is two lines of runs: the book scheme's error halves per doubling of 1/H
+    (order 1), the remedy's quarters (order 2); mixed into one line they would give neither."""
+    from comparisons.rayleigh_benard import fits
+
+    rows = [{"solver": "spam", "walls": "dynamic", "start": "grid", "N": N, "h_dx": 3.0, "remedy": remedy,
+             "ke_error": e, "ke_field_error": e, "velocity_l2": e, "temperature_l2": e}
+            for remedy, p in (("book", 1.0), ("recommended", 2.0))
+            for N, e in ((1250, 0.4), (5000, 0.4 * 2 ** -p), (20000, 0.4 * 4 ** -p))]
+    orders = {f["sweep"]: f["order"] for f in fits(rows) if f["measure"] == "velocity_l2"}
+    assert orders == pytest.approx({"N sweep at h/dx = 3, dynamic, from grid, book, rk4": 1.0,
+                                    "N sweep at h/dx = 3, dynamic, from grid, recommended, rk4": 2.0})
+
+
 def _same_rows(first, second, differ=("predicted_seconds",)):
     """The rows of two comparisons are equal, value for value (NaN as NaN), but for the columns `differ`."""
     assert len(first) == len(second)
