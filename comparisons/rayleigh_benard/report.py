@@ -62,7 +62,7 @@ def _lines_of_runs(spam: list[dict]) -> dict:
         line = (r["walls"], r["start"], f"{r.get('remedy', 'book')}, {r.get('integrator', 'rk4')}")
         groups.setdefault(("N", *line, r["h_dx"]), []).append(r)
         groups.setdefault(("h", *line, r["N"]), []).append(r)
-        if abs(r["h_dx"] - joint_h(r["N"])) < 1e-9:
+        if abs(r["h_dx"] / joint_h(r["N"]) - 1.0) < 0.01:  # the lattice rounds N (2500 -> 2450), not h/dx
             groups.setdefault(("joint", *line, None), []).append(r)
     swept = {"N": "N", "h": "h_dx"}
     return {key: members for key, members in groups.items() if len(members) >= 2 and
@@ -79,7 +79,7 @@ def fits(rows: list[dict]) -> list[dict]:
         label = f"N sweep at h/dx = {fixed:g}" if kind == "N" else f"h sweep at N = {fixed}" if kind == "h" else \
             "joint N, h path"
         for measure in ("ke_error", "ke_field_error", "velocity_l2", "temperature_l2", "velocity_l2_mean",
-                        "temperature_l2_mean"):
+                        "temperature_l2_mean", "velocity_l2_aligned", "velocity_l2_aligned_mean"):
             values = [m.get(measure, float("nan")) for m in members]
             if not all(math.isfinite(v) for v in values):  # rows scored before the measure existed
                 continue

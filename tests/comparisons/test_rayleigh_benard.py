@@ -233,6 +233,10 @@ def test_fits_report_the_joint_path():
             for N, e in ((1250, 0.4), (5000, 0.2), (20000, 0.1))]
     joint = [f for f in fits(rows) if f["sweep"].startswith("joint") and f["measure"] == "velocity_l2"]
     assert len(joint) == 1 and abs(joint[0]["order"] - 1.0) < 1e-9
+    # --N 2500 runs the 2450-particle lattice at the h/dx of 2500: still on the joint path
+    rows[1].update(N=2450, h_dx=joint_h(2500))
+    (joint,) = [f for f in fits(rows) if f["sweep"].startswith("joint") and f["measure"] == "velocity_l2"]
+    assert joint["points"] == 3
 
 
 def test_fits_keep_each_particle_scheme_on_its_own_line():
