@@ -78,8 +78,8 @@ def diagnose(out: Path, echo=print) -> list[dict]:
 
 def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cache"), echo=print) -> list[dict]:
     """The steady grid at each of `levels` (zones across) against the `reference` level the comparison uses: the
-    same field errors as a SPAM run's (the level's bilinear fields at the reference's nodes) and where the rolls
-    meet at mid-height."""
+    same field errors as a SPAM run's (the level's bilinear fields at the reference's nodes; `roll_shift` on the
+    reference's mid-height row) and where the level's rolls meet on its own mid-height row."""
     from comparisons.rayleigh_benard import compare_fields, grid_reference, roll_boundaries
     from comparisons.report import markdown_table
 

@@ -26,3 +26,25 @@ def test_transport_rates_converge_to_the_continuum_rates_on_a_lattice(remedy):
         moments = moment_errors(rates, y, 0.0)
         assert moments["zeroth_moment"] < 1e-14 and moments["first_moment"] < 0.004
     assert 0.0 < errors[1] < 0.02 and np.log2(errors[0] / errors[1]) > 1.3
+
+
+def test_the_grids_own_error_against_its_reference(tmp_path):
+    """`diagnose --grid-levels 50`: the 100 x 50 reference against itself is exact; 50 x 25 differs from it by a
+    velocity L2 of 1.2 % (second order: 200 x 100 differs by 0.24 %, README). On its own mid-height row its
+    rolls meet at x = 24.485 and 75.515; interpolated onto the reference's nodes, they meet 0.049 from the
+    reference's boundaries on its mid-height row (200 x 100: 0.008)."""
+    from comparisons.diagnose import grid_levels
+
+    coarse, reference = grid_levels([50], cache=tmp_path, echo=lambda *_: None)
+    assert reference["zones"] == "100 x 50" and reference["velocity_l2"] == 0.0 and reference["roll_shift"] == 0.0
+    assert coarse["velocity_l2"] == pytest.approx(0.0119, rel=0.05)
+    assert [float(b) for b in coarse["roll_boundaries"].split()] == pytest.approx([24.485, 75.515], abs=2e-3)
+    assert coarse["roll_shift"] == pytest.approx(0.049, abs=0.003)
+
+
+def test_grid_levels_refuse_odd_zone_counts(capsys):
+    from comparisons.diagnose import main
+
+    with pytest.raises(SystemExit):
+        main(["--grid-levels", "51"])
+    assert "--grid-levels" in capsys.readouterr().err
