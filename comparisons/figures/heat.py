@@ -67,7 +67,15 @@ def figure_ex_5_8(out: Path, quick: bool) -> list[dict]:
     Ls = (8, 12, 16) if quick else (20, 40, 80)
     resistance = [conduct("static", "pair", 2.0, n, 1.5 * n * n) for n in Ls]
     bulk = flux["pair"][0]["hot"]  # dynamic mirrors, pair form, h = 2: the same form's bulk conductance
+    runs = {"L": L, "profiles": profiles, "hs": hs, "flux": flux, "Ls": Ls, "resistance": resistance, "bulk": bulk}
+    _draw(out, runs)
+    return _entries(runs)
 
+
+def _draw(out: Path, runs: dict):
+    """ex5.8.png and its CSV: the steady profiles, the dynamic mirrors' flux against h, the wall resistance."""
+    L, profiles, hs, flux, Ls, resistance, bulk = (runs[k] for k in ("L", "profiles", "hs", "flux", "Ls",
+                                                                     "resistance", "bulk"))
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.5))
     for p in profiles:
         a1.plot(p["x"], p["T"], "o-" if p["form"] == "gradient" else "s--", ms=3, lw=0.8,
@@ -94,6 +102,12 @@ def figure_ex_5_8(out: Path, quick: bool) -> list[dict]:
             for xi, Ti, li, qi in zip(c["x"], c["T"], c["linear"], c["Q"])]
     save(fig, out / "ex5.8.png", rows)
 
+
+def _entries(runs: dict) -> list[dict]:
+    """The summary's rows: the book's lattice flux, the wall heat and its order in h, each wall's heat, the wall
+    resistance's order in L."""
+    L, profiles, hs, flux, Ls, resistance, bulk = (runs[k] for k in ("L", "profiles", "hs", "flux", "Ls",
+                                                                     "resistance", "bulk"))
     entries = []
     for c in flux["gradient"]:
         h = c["h"]
