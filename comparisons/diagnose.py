@@ -11,9 +11,14 @@ same term on the run's start.
     python -m comparisons.diagnose runs/readme/compare-N-recommended
 
 and, for the reference itself, the grid's own field error: other grid levels interpolated onto the 100 x 50
-reference's nodes, with the positions of their roll boundaries,
+reference's nodes, with the positions of their roll centres,
 
     python -m comparisons.diagnose --grid-levels 50 200
+
+and how far the grid's roll centres and kinetic energy move when one parameter of the physics changes (the
+transport coefficients, gravity, the box's width, the side walls' thermal rule),
+
+    python -m comparisons.diagnose --grid-sensitivity
 """
 
 from __future__ import annotations
@@ -79,8 +84,8 @@ def diagnose(out: Path, echo=print) -> list[dict]:
 def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cache"), echo=print) -> list[dict]:
     """The steady grid at each of `levels` (zones across) against the `reference` level the comparison uses: the
     same field errors as a SPAM run's (the level's bilinear fields at the reference's nodes; `roll_shift` on the
-    reference's mid-height row) and where the level's rolls meet on its own mid-height row."""
-    from comparisons.rayleigh_benard import compare_fields, grid_reference, roll_boundaries
+    reference's mid-height row) and where the level's roll centres lie on its own mid-height row."""
+    from comparisons.rayleigh_benard import compare_fields, grid_reference, roll_centres
     from comparisons.report import markdown_table
 
     base = grid_reference(sides, reference, cache=cache, progress=False)
@@ -95,7 +100,46 @@ def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cach
         x, y = grid.nodes()
         mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
         rows.append({"zones": f"{grid.nx} x {grid.ny}", "ke_book": grid.ke_book, **errors,
-                     "roll_boundaries": " ".join(f"{b:.3f}" for b in roll_boundaries(grid.fields()[1][mid], x[mid])),
+                     "roll_centres": " ".join(f"{b:.3f}" for b in roll_centres(grid.fields()[1][mid], x[mid])),
+                     "wall_seconds": grid.wall_seconds})
+    echo(markdown_table(rows))
+    return rows
+
+
+def grid_variants(nx: int) -> dict[str, dict]:
+    """One change each of the book's grid scene at `nx` zones across (nu = D_T = 0.25, g = 0.02, 100 x 50, insulated
+    sides): the transport coefficients (Ra, Pr), gravity, the box's width and the side walls' thermal rule."""
+    return {"book": {},
+            "nu, D_T x 0.96": {"effects.viscosity.nu": 0.24, "effects.heat_conduction.D_T": 0.24},
+            "nu, D_T x 1.04": {"effects.viscosity.nu": 0.26, "effects.heat_conduction.D_T": 0.26},
+            "nu x 0.96": {"effects.viscosity.nu": 0.24},
+            "D_T x 0.96": {"effects.heat_conduction.D_T": 0.24},
+            "g x 1.04": {"effects.gravity.g": [0.0, -0.0208]},
+            "width 98": {"domain.upper": [98.0, 50.0], "resolution.nx": nx * 98 // 100},
+            "conducting sides": {"boundaries.sides.thermal": "conducting"}}
+
+
+def grid_sensitivity(nx=100, names=None, cache=Path("runs/grid-cache"), echo=print) -> list[dict]:
+    """How far the grid's roll centres and kinetic energy move when one physical parameter changes (`grid_variants`,
+    or those of them named): a SPAM error of the same size in that term would move SPAM's rolls as far.
+    `centre_to_wall` is the mean distance of the two roll centres from their side walls at mid-height."""
+    from comparisons.rayleigh_benard import grid_reference, roll_centres
+    from comparisons.report import markdown_table
+
+    variants = grid_variants(nx)
+    unknown = sorted(set(names or ()) - set(variants))
+    if unknown:
+        raise ValueError(f"grid variant(s) {unknown}: expected some of {', '.join(variants)}")
+    rows = []
+    for name in ["book", *[n for n in (names or variants) if n != "book"]]:
+        grid = grid_reference("rigid", nx, cache=cache, progress=False, changes=variants[name])
+        x, y = grid.nodes()
+        mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+        centres = roll_centres(grid.fields()[1][mid], x[mid])
+        to_wall = float(np.mean(np.minimum(centres - x[mid, 0], x[mid, -1] - centres)))
+        rows.append({"variant": name, "ke_book": grid.ke_book, "ke_change": grid.ke_book / rows[0]["ke_book"] - 1
+                     if rows else 0.0, "roll_centres": " ".join(f"{c:.3f}" for c in centres),
+                     "centre_to_wall": to_wall, "centre_move": to_wall - rows[0]["centre_to_wall"] if rows else 0.0,
                      "wall_seconds": grid.wall_seconds})
     echo(markdown_table(rows))
     return rows
@@ -106,15 +150,23 @@ def main(argv=None) -> int:
     p.add_argument("out", nargs="?", help="folder of a finished `spamcv compare rayleigh-benard` run")
     p.add_argument("--grid-levels", type=int, nargs="+", metavar="NX",
                    help="instead: the grid's own field error at these levels (zones across) against 100 x 50")
+    p.add_argument("--grid-sensitivity", nargs="*", metavar="VARIANT",
+                   help="instead: how far the grid's roll centres and KE move when one parameter changes (all "
+                        f"variants, or those named: {', '.join(grid_variants(100))})")
     args = p.parse_args(argv)
-    if args.grid_levels:
+    if args.grid_sensitivity is not None:
+        try:
+            grid_sensitivity(names=args.grid_sensitivity or None)
+        except ValueError as exc:
+            p.error(f"option --grid-sensitivity: {exc}")
+    elif args.grid_levels:
         if any(nx < 10 or nx % 2 for nx in args.grid_levels):
             p.error(f"option --grid-levels: {args.grid_levels} must be even zone counts of at least 10")
         grid_levels(args.grid_levels)
     elif args.out:
         diagnose(Path(args.out))
     else:
-        p.error("give the folder of a finished comparison, or --grid-levels")
+        p.error("give the folder of a finished comparison, --grid-levels or --grid-sensitivity")
     return 0
 
 

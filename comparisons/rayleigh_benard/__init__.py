@@ -6,7 +6,7 @@ runs, their cost, one run's row, the comparison, rescore) and `report` (columns,
 live with the book's figures, in comparisons/figures/rayleigh_benard.py.
 """
 
-from comparisons.rayleigh_benard.measures import compare_fields, from_grid, roll_boundaries, roll_shift, \
+from comparisons.rayleigh_benard.measures import compare_fields, from_grid, roll_centres, roll_shift, \
     sampling_floor, spam_on_grid, window_measures
 from comparisons.rayleigh_benard.reference import GridReference, grid_reference, write_cache
 from comparisons.rayleigh_benard.report import COLUMNS, fits, work_precision
@@ -14,7 +14,7 @@ from comparisons.rayleigh_benard.scaling import H0, M0, SIDES, box_height, joint
 from comparisons.rayleigh_benard.sweep import SWEEPS, Case, Options, cases_of, compare, finished_runs, \
     predicted_seconds, rescore, run_spam, runs_of
 
-__all__ = ["compare_fields", "from_grid", "roll_boundaries", "roll_shift", "sampling_floor", "spam_on_grid",
+__all__ = ["compare_fields", "from_grid", "roll_centres", "roll_shift", "sampling_floor", "spam_on_grid",
            "window_measures", "GridReference", "grid_reference", "write_cache", "COLUMNS", "fits", "work_precision",
            "H0", "M0", "SIDES", "box_height", "joint_h", "rb_n",
            "spam_scene", "SWEEPS", "Case", "Options", "cases_of", "compare", "finished_runs", "predicted_seconds",

@@ -97,27 +97,28 @@ def compare_fields(spam_fields, grid: GridReference) -> dict:
             "roll_shift": roll_shift(sy, grid), "velocity_l2_aligned": aligned_velocity_l2(sx, sy, grid)}
 
 
-def roll_boundaries(vy, x) -> np.ndarray:
-    """Where the rolls meet at mid-height: the sign changes of the vertical velocity `vy` along the node row `x`
-    (linear between nodes), leaving out the side walls' own zeros."""
+def roll_centres(vy, x) -> np.ndarray:
+    """The rolls' centres at mid-height: the sign changes of the vertical velocity `vy` along the node row `x`
+    (linear between nodes), leaving out the side walls' own zeros. Between two rolls v_y is largest (the rising or
+    falling plume); it vanishes at a roll's eye, where v_x is small too."""
     i = np.flatnonzero(np.sign(vy[:-1]) * np.sign(vy[1:]) < 0)
     at = x[i] - vy[i] * (x[i + 1] - x[i]) / (vy[i + 1] - vy[i])
     return at[(at > x[0] + 2.0) & (at < x[-1] - 2.0)]
 
 
-def _boundaries(vy_spam, grid: GridReference):
-    """(SPAM's, the grid's) roll boundaries at mid-height."""
+def _centres(vy_spam, grid: GridReference):
+    """(SPAM's, the grid's) roll centres at mid-height."""
     gx, gy = grid.nodes()
     mid = int(np.argmin(np.abs(gy[:, 0] - 0.5 * (gy[0, 0] + gy[-1, 0]))))
-    return roll_boundaries(vy_spam[mid], gx[mid]), roll_boundaries(grid.fields()[1][mid], gx[mid])
+    return roll_centres(vy_spam[mid], gx[mid]), roll_centres(grid.fields()[1][mid], gx[mid])
 
 
 def aligned_velocity_l2(vx_spam, vy_spam, grid: GridReference) -> float:
-    """The velocity L2 error against the grid's flow with its rolls moved onto SPAM's boundaries: x is mapped
-    piecewise linearly (walls fixed, each grid roll boundary onto SPAM's) and the grid's stream function carried
+    """The velocity L2 error against the grid's flow with its rolls moved onto SPAM's centres: x is mapped
+    piecewise linearly (walls fixed, each grid roll centre onto SPAM's) and the grid's stream function carried
     along, psi(x, y) = psi_g(x_g(x), y), so v_x is unchanged and v_y scales by dx_g/dx. What is left is the error
     that the rolls' position does not explain; NaN when the numbers of rolls differ."""
-    ours, theirs = _boundaries(vy_spam, grid)
+    ours, theirs = _centres(vy_spam, grid)
     if ours.size != theirs.size:
         return float("nan")
     gx, gy = grid.nodes()
@@ -132,11 +133,10 @@ def aligned_velocity_l2(vx_spam, vy_spam, grid: GridReference) -> float:
 
 
 def roll_shift(vy_spam, grid: GridReference) -> float:
-    """The mean distance (book lengths) between the SPAM flow's and the grid's roll boundaries at mid-height; NaN
-    when the two flows have different numbers of rolls. The boundaries' positions are a slow mode of the
-    convection (the rolls' widths relax on the diffusion time H^2/nu), so a small difference of the physics can
-    move them far: a shift of 1 alone is a velocity L2 error of 3.4 % on the book's box (tested)."""
-    ours, theirs = _boundaries(vy_spam, grid)
+    """The mean distance (book lengths) between the SPAM flow's and the grid's roll centres at mid-height; NaN
+    when the two flows have different numbers of rolls. A shift of 1 alone is a velocity L2 error of 3.4 % on the
+    book's box (tested)."""
+    ours, theirs = _centres(vy_spam, grid)
     return float(np.mean(np.abs(ours - theirs))) if ours.size == theirs.size else float("nan")
 
 

@@ -4,6 +4,7 @@ cached by code version."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +32,7 @@ class GridReference:
     final: dict
     wall_seconds: float
     converged: dict = field(default_factory=dict)
+    changes: dict = field(default_factory=dict)  # scene keys changed from the book's grid scene (diagnose only)
 
     def nodes(self):
         return self.model.grid.node_coordinates()
@@ -76,38 +78,42 @@ def converged_reference(sides: str) -> dict:
     return json.loads(path.read_text())["cases"].get(f"5.10-{sides}", {})
 
 
-def cache_file(cache: Path, sides: str, nx: int, ny: int) -> Path:
-    """Where the grid reference of this code version is cached."""
-    return Path(cache) / f"grid-{sides}-{nx}x{ny}-{code_version()}.npz"
+def cache_file(cache: Path, sides: str, nx: int, ny: int, changes: dict | None = None) -> Path:
+    """Where the grid reference of this code version (and these scene `changes`) is cached."""
+    tag = f"-{hashlib.sha1(json.dumps(changes, sort_keys=True).encode()).hexdigest()[:12]}" if changes else ""
+    return Path(cache) / f"grid-{sides}{tag}-{nx}x{ny}-{code_version()}.npz"
 
 
 def write_cache(grid: GridReference, cache: Path):
     """Keep `grid` in the cache folder, for the next comparison of the same code."""
-    stored = cache_file(cache, grid.sides, grid.nx, grid.ny)
+    stored = cache_file(cache, grid.sides, grid.nx, grid.ny, grid.changes)
     stored.parent.mkdir(parents=True, exist_ok=True)
     np.savez(stored, state=grid.state, time=grid.time, kinetic=grid.kinetic, final=json.dumps(grid.final),
              wall_seconds=grid.wall_seconds)
 
 
-def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = None, progress: bool = True):
-    """Run (or load from `cache`) the grid solver from the book's initial rolls to its steady state."""
+def grid_reference(sides: str = "rigid", nx: int = 100, cache: Path | None = None, progress: bool = True,
+                   changes: dict | None = None):
+    """Run (or load from `cache`) the grid solver from the book's initial rolls to its steady state; `changes`
+    ({dotted scene key: value}) alter the book's grid scene, for the sensitivity study of `comparisons.diagnose`."""
     from continuum.fd import solver
     from comparisons.solvers import load_scene
 
     ny = nx // 2
-    scene = load_scene(SCENES / f"book-5.10-grid-{sides}.toml", {"resolution.nx": nx, "resolution.ny": ny})
+    changes = dict(changes or {})
+    scene = load_scene(SCENES / f"book-5.10-grid-{sides}.toml", {"resolution.nx": nx, "resolution.ny": ny, **changes})
     model, _, _ = solver.build(scene)
-    stored = None if cache is None else cache_file(cache, sides, nx, ny)
+    stored = None if cache is None else cache_file(cache, sides, nx, ny, changes)
     if stored is not None and stored.is_file():
         data = np.load(stored, allow_pickle=False)
         final = json.loads(str(data["final"]))
         return GridReference(sides, nx, ny, model, data["state"], data["time"], data["kinetic"], final,
-                             float(data["wall_seconds"]), converged_reference(sides))
+                             float(data["wall_seconds"]), converged_reference(sides), changes)
     result = solver.run(scene, out_dir=None, progress=progress)
     final = {k: float(v) for k, v in result.final.items() if isinstance(v, (int, float, bool))}
     final["mass"] = float(result.series["mass"][-1])
     ref = GridReference(sides, nx, ny, model, result.state, *result.curve("kinetic_energy"), final,
-                        result.wall_seconds, converged_reference(sides))
+                        result.wall_seconds, converged_reference(sides), changes)
     if cache is not None:
         write_cache(ref, cache)
     return ref

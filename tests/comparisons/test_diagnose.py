@@ -31,14 +31,14 @@ def test_transport_rates_converge_to_the_continuum_rates_on_a_lattice(remedy):
 def test_the_grids_own_error_against_its_reference(tmp_path):
     """`diagnose --grid-levels 50`: the 100 x 50 reference against itself is exact; 50 x 25 differs from it by a
     velocity L2 of 1.2 % (second order: 200 x 100 differs by 0.24 %, README). On its own mid-height row its
-    rolls meet at x = 24.485 and 75.515; interpolated onto the reference's nodes, they meet 0.049 from the
-    reference's boundaries on its mid-height row (200 x 100: 0.008)."""
+    roll centres lie at x = 24.485 and 75.515; interpolated onto the reference's nodes, they lie 0.049 from the
+    reference's centres on its mid-height row (200 x 100: 0.008)."""
     from comparisons.diagnose import grid_levels
 
     coarse, reference = grid_levels([50], cache=tmp_path, echo=lambda *_: None)
     assert reference["zones"] == "100 x 50" and reference["velocity_l2"] == 0.0 and reference["roll_shift"] == 0.0
     assert coarse["velocity_l2"] == pytest.approx(0.0119, rel=0.05)
-    assert [float(b) for b in coarse["roll_boundaries"].split()] == pytest.approx([24.485, 75.515], abs=2e-3)
+    assert [float(b) for b in coarse["roll_centres"].split()] == pytest.approx([24.485, 75.515], abs=2e-3)
     assert coarse["roll_shift"] == pytest.approx(0.049, abs=0.003)
 
 
@@ -48,3 +48,27 @@ def test_grid_levels_refuse_odd_zone_counts(capsys):
     with pytest.raises(SystemExit):
         main(["--grid-levels", "51"])
     assert "--grid-levels" in capsys.readouterr().err
+
+
+def test_the_grids_roll_centres_hardly_move_with_the_transport_coefficients(tmp_path):
+    """`diagnose --grid-sensitivity` on the 50 x 25 grid: lowering nu and D_T by 4 % (Ra up 8.5 %) raises the KE by
+    about 1.4 % but moves the roll centres by less than 0.1 book lengths (100 x 50: 0.025, README); conducting side
+    walls move them more than 0.4 away from the walls (100 x 50: 0.66). So an error of a few per cent in SPAM's
+    viscosity or conduction cannot move its rolls by the 1-2 book lengths the comparison finds."""
+    from comparisons.diagnose import grid_sensitivity
+
+    book, transport, sides = grid_sensitivity(50, ["nu, D_T x 0.96", "conducting sides"], cache=tmp_path,
+                                              echo=lambda *_: None)
+    assert book["variant"] == "book" and book["centre_move"] == 0.0
+    assert transport["ke_change"] == pytest.approx(0.014, abs=0.005)
+    assert abs(transport["centre_move"]) < 0.1
+    assert sides["centre_move"] > 0.4
+
+
+def test_grid_sensitivity_names_its_variants(capsys):
+    from comparisons.diagnose import main
+
+    with pytest.raises(SystemExit):
+        main(["--grid-sensitivity", "Ra x 2"])
+    err = capsys.readouterr().err
+    assert "'Ra x 2'" in err and "conducting sides" in err

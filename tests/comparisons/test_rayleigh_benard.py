@@ -91,18 +91,19 @@ def test_window_measures_separate_noise_from_the_mean(grid):
     assert 0.5 * u < np.sqrt(np.mean(shift ** 2)) <= u * (1 + 1e-12)  # mirror images carry -u near the walls
 
 
-def test_roll_shift_measures_where_the_rolls_meet(grid):
-    """The grid's own flow has no roll shift. Warped so that its side rolls are 1 book length narrower (x mapped
-    piecewise linearly, walls fixed, the stream function carried along), its boundaries at x = 24.65 and 75.35
-    move by 1 and its velocity differs from the grid's by 3.4 % (L2): a roll shift alone is an error of that size.
+def test_roll_shift_measures_where_the_roll_centres_lie(grid):
+    """The grid's own flow has no roll shift. Warped so that its roll centres lie 1 book length nearer the side
+    walls (x mapped piecewise linearly, walls fixed, the stream function carried along), its centres at x = 24.65
+    and 75.35 move by 1 and its velocity differs from the grid's by 3.4 % (L2): a roll shift alone is an error of
+    that size.
     The aligned error, which moves the grid's rolls back onto the warped ones, is left with the interpolation's
     0.1 %."""
     vx, vy, T = grid.fields()
     assert rb.compare_fields(grid.fields(), grid)["roll_shift"] == 0.0
     gx, gy = grid.nodes()
-    boundary = rb.roll_boundaries(vy[gy.shape[0] // 2], gx[0])
-    assert boundary == pytest.approx([24.65, 75.35], abs=0.01)
-    knots, knots_grid = [0.0, boundary[0] - 1.0, boundary[1] + 1.0, 100.0], [0.0, *boundary, 100.0]
+    centre = rb.roll_centres(vy[gy.shape[0] // 2], gx[0])
+    assert centre == pytest.approx([24.65, 75.35], abs=0.01)
+    knots, knots_grid = [0.0, centre[0] - 1.0, centre[1] + 1.0, 100.0], [0.0, *centre, 100.0]
     piece = np.clip(np.searchsorted(knots, gx, side="right") - 1, 0, 2)
     f = grid.on_grid(np.column_stack([np.interp(gx, knots, knots_grid).ravel(), gy.ravel()]))
     warped = [f["velocity_x"].reshape(gx.shape),
