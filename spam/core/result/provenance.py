@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+import hashlib
 import os
 import platform
 import subprocess
@@ -13,15 +14,24 @@ from importlib import metadata
 from spam.core.paths import REPO
 
 
+def _git(*args) -> bytes:
+    return subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, timeout=30, check=True).stdout
+
+
 @lru_cache(maxsize=1)
 def code_version() -> str:
-    """`git describe --always --dirty` of the checkout, else the installed distribution's version."""
+    """`git describe --always --dirty` of the checkout, else the installed distribution's version. A dirty
+    checkout's version ends in a hash of its uncommitted changes (tracked and untracked files), so two different
+    sets of edits never share a version, nor the run store's keys and caches that carry it."""
     try:
-        out = subprocess.run(
-            ["git", "-C", str(REPO), "describe", "--always", "--dirty"],
-            capture_output=True, text=True, timeout=10, check=True,
-        )
-        return out.stdout.strip()
+        version = _git("describe", "--always", "--dirty").decode().strip()
+        if version.endswith("-dirty"):
+            digest = hashlib.sha1(_git("diff", "HEAD", "--binary"))
+            for name in sorted(_git("ls-files", "--others", "--exclude-standard", "-z").split(b"\0")):
+                if name and (REPO / name.decode()).is_file():
+                    digest.update(name + b"\0" + (REPO / name.decode()).read_bytes())
+            version += f"-{digest.hexdigest()[:12]}"
+        return version
     except (OSError, subprocess.SubprocessError):
         try:
             return metadata.version("spamcv")
