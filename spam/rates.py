@@ -74,6 +74,7 @@ class Rates:
         self.stages = {stage: [getattr(e, stage) for e in model.effects if hasattr(e, stage)] for stage in STAGES}
         self.after_step = [e.after_step for e in model.effects if hasattr(e, "after_step")]
         self.reflection_energy = 0.0  # energy added by particles reflected at mirrors, summed over the run
+        self.step_time = 0.0  # the time of the last post_step (rules that act after a step may depend on it)
         self.calls = Counter()  # pass name -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
 
@@ -91,6 +92,7 @@ class Rates:
         reflecting walls [book 5.2, 5.4; SPEC A.13.1]."""
         D = self.D
         y[:, :D] = self.positions(y, t)
+        self.step_time = t  # the time the rules below act at (the outflow zone of book 7.9 moves at start-up)
         for rule in self.after_step:  # yield and tensile failure of the stress deviator [book 9.7, 9.13]
             rule(y, self)
         if self.ghosts is not None:

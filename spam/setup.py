@@ -92,6 +92,10 @@ def initial_velocities(scene, x, uniform) -> np.ndarray:
         if ke == 0:
             raise SceneError("key 'initial.kinetic_energy' needs non-zero initial velocities (initial.velocity)")
         v *= np.sqrt(ini.kinetic_energy / ke)
+    if ini.stream_velocity:
+        if len(ini.stream_velocity) != dim:
+            raise SceneError(f"key 'initial.stream_velocity' = {ini.stream_velocity!r}: expected {dim} numbers")
+        v = v + np.asarray(ini.stream_velocity, dtype=float)
     return v
 
 

@@ -88,6 +88,8 @@ SCHEMA = {
         "file": Key(str, "", "npz file with x (and v) for lattice = 'file'"),
         "relax_iterations": Key(int, 100, "iterations of the relaxation of a glass (spam/relaxation.py)",
                                 check=positive),
+        "stream_velocity": Key(list, [], "a uniform velocity added to every particle last (the inflow of book "
+                                         "7.9)", item=float),
         "kick": Key(list, [], "[particle, v_x, v_y(, v_z)]: give one particle this velocity (the seed of the "
                               "tensile-instability test, book 8.3)", item=float),
     },

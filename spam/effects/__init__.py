@@ -16,6 +16,7 @@ from spam.effects.density_diffusion import DensityDiffusion
 from spam.effects.density_potentials import Curvature, SurfaceTension
 from spam.effects.gravity import Gravity
 from spam.effects.heat_conduction import HeatConduction
+from spam.effects.inflow_outflow import InflowOutflow
 from spam.effects.particle_shifting import ParticleShifting
 from spam.effects.pressure import Pressure
 from spam.effects.solids import Elasticity, Jaumann, Plasticity, TensileFailure
@@ -26,7 +27,7 @@ from spam.effects.xsph import XSPH
 EFFECTS: dict[str, type[Effect]] = {e.name: e for e in (
     Pressure, TensileFailure, ArtificialViscosity, Viscosity, Elasticity, Jaumann, Plasticity, HeatConduction,
     ArtificialStress, CoreRepulsion, Gravity, BodyForceWindowsEffect, Damping, TorqueCorrection, SurfaceTension,
-    Curvature, DensityDiffusion, XSPH, ParticleShifting)}
+    Curvature, DensityDiffusion, XSPH, ParticleShifting, InflowOutflow)}
 
 __all__ = ["EFFECTS", "STAGES", "BodyTerms", "Effect", "Evaluation", "Setup", "active_effects", "check_effects",
            "effect_schemas", "windows_of"]
