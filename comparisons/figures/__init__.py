@@ -22,6 +22,8 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig7.2": ("comparisons.figures.relaxation:figure_7_2",
                "embedded-atom column relaxed under gravity against the force-balance profile (book 7.6)"),
     "fig7.6": ("comparisons.figures.expansion:figure_7_6", "free expansion of a Lucy-fluid block, plain SPAM and XSPH (book 7.8, 8.4)"),
+    "fig7.9": ("comparisons.figures.shockwave:figure_7_9",
+               "stationary Lucy-fluid shockwave: temperatures, stresses, heat flux, conservation (book 7.9)"),
     "fig8.3": ("comparisons.figures.particles:figure_8_3", "tensile instability of a stretched lattice and its remedies (book 8.3)"),
     "fig9.1": ("comparisons.figures.fe:figure_9_1", "FE tension test of a tapered plane-strain bar (book 9.2)"),
     "fig9.7": ("comparisons.figures.fe:figure_9_7", "FE penetration of a plate by a rigid ball (book 9.10)"),
