@@ -40,6 +40,9 @@ SCENE = "book-7.9-lucy-shockwave"
 BOOK = json.loads((REFERENCE / "book-7.9-shockwave.json").read_text())
 #: slab width of the profiles
 BIN = 1.0
+#: slabs in the running mean that the widths and the Fourier test read: about one wavelength of the standing
+#: density wave behind the front (~6), which would otherwise flip the sign of dT/dx and Q_x slab by slab
+WAVE = 7
 #: the CI form: a box 6 wide (y) and 60 long (x), the piston from x = 30, to t = 120
 QUICK = {"domain.lower": [-20.0, 0.0], "domain.upper": [60.0, 6.0], "initial.counts": [80, 6],
          "initial.origin": [-19.5, 0.5], "effects.inflow_outflow.piston_start": 30.0, "time.t_end": 120.0}
@@ -178,16 +181,19 @@ def states(p: dict, u_s: float, u_out: float) -> dict:
         f = smooth(value, 5)[2:-2]
         fluxes[name] = {"mean": float(f.mean()), "spread": float((f.max() - f.min()) / abs(f.mean())),
                         "cold": float(value[cold].mean()), "hot": float(value[hot].mean()), "profile": value}
-    Ts, Qs = smooth(p["T"], 5), smooth(p["Q_x"], 5)
+    Ts, Qs = smooth(p["T"], WAVE), smooth(p["Q_x"], WAVE)
     dT = np.gradient(Ts, x)
-    noneq = smooth(p["P_xx"] - p["P_yy"], 5)
+    noneq = smooth(p["P_xx"] - p["P_yy"], WAVE)
     active = np.abs(noneq) > 0.1 * np.abs(noneq).max()
     q_active = np.abs(Qs) > 0.1 * np.abs(Qs).max()
     against = (Qs * dT > 0) & q_active
+    anisotropy = smooth(p["T_xx"] - p["T_yy"], WAVE)
+    t_active = anisotropy > 0.1 * anisotropy.max()
     dTxx = smooth(p["T_xx"] - p["T_yy"], 5)
     return {"cold": s0, "hot": s1, "P0": P0, "P1": P1, "centre": centre, "drift": w, "width_slope": width_slope,
             "width_stress": float(np.ptp(x[active])) if active.any() else np.nan,
             "width_heat": float(np.ptp(x[q_active])) if q_active.any() else np.nan,
+            "width_temperature": float(np.ptp(x[t_active])) if t_active.any() else np.nan,
             "hugoniot_lhs": s1["e"] - s0["e"], "hugoniot_rhs": hugoniot, "mass_flux_M": M,
             "rayleigh_max": float(np.abs(rayleigh[front]).max() / (P1 - P0)), "rayleigh": rayleigh,
             "rayleigh_rms": float(np.sqrt(np.mean(rayleigh[front] ** 2)) / (P1 - P0)),
@@ -196,6 +202,7 @@ def states(p: dict, u_s: float, u_out: float) -> dict:
             "T_xx_max": float(smooth(p["T_xx"], 5).max()), "against_fourier": against,
             "against_span": float(np.ptp(x[against])) if against.any() else 0.0,
             "against_fraction": float(against.sum() / max(q_active.sum(), 1)),
+            "leftward_fraction": float((Qs[q_active] < 0).mean()) if q_active.any() else np.nan,
             "Q_min": float(Qs.min()), "Q_max": float(Qs.max()), "cold_mask": cold, "hot_mask": hot}
 
 
@@ -223,9 +230,11 @@ def _draw(out: Path, p: dict):
     a2.axhline(1.5, color="0.5", ls="--", lw=1, label="book rho_1 = 1.5")
     a2.set(xlabel="x", ylabel="rho, P", title=f"density and pressure tensor, front at x = {p['centre']:.0f}")
     a2.legend(fontsize=7)
-    Qs, dT = smooth(p["Q_x"], 5), np.gradient(smooth(p["T"], 5), x)
-    a3.plot(x, Qs, "k-", lw=1, label="Q_x (comoving heat flux)")
-    a3.plot(x, dT * np.abs(Qs).max() / max(np.abs(dT).max(), 1e-300), "g--", lw=1, label="dT/dx (scaled)")
+    Qs, dT = smooth(p["Q_x"], WAVE), np.gradient(smooth(p["T"], WAVE), x)
+    a3.plot(x, p["Q_x"], "0.7", lw=0.6, label="Q_x, slabs")
+    a3.plot(x, Qs, "k-", lw=1, label=f"Q_x (comoving heat flux), mean over {WAVE} slabs")
+    a3.plot(x, dT * np.abs(Qs).max() / max(np.abs(dT).max(), 1e-300), "g--", lw=1,
+            label=f"dT/dx (scaled), T averaged over {WAVE} slabs")
     a3.fill_between(x, Qs.min(), Qs.max(), where=p["against_fourier"], color="orange", alpha=0.3,
                     label="Q_x and dT/dx of one sign (against Fourier)")
     a3.set(xlabel="x", ylabel="Q_x", title="heat flux against the temperature gradient")
@@ -272,14 +281,17 @@ def _entries(p: dict) -> list[dict]:
                    "order 40"),
         book_entry("shock width: span of |Q_x| > 10 % of its peak", BOOK["width"]["value"], p["width_heat"],
                    "p. 223"),
+        book_entry("shock width: span of T_xx - T_yy > 10 % of its peak", BOOK["width"]["value"],
+                   p["width_temperature"], "Fig. 7.9: the kinetic temperatures' relaxation"),
         book_entry("shock width: density jump / its steepest slope", float("nan"), p["width_slope"], ""),
         book_entry("peak T_xx - T_yy inside the front", float("nan"), p["T_xx_excess"],
                    f"Fig. 7.9: T_xx exceeds T_yy in the front; at x = {p['T_xx_excess_at']:.1f}, front at "
                    f"{p['centre']:.1f}; peak T_xx {p['T_xx_max']:.4f} against T_1 {s1['T']:.4f}"),
         book_entry("span where Q_x and dT/dx have one sign (against Fourier)", float("nan"), p["against_span"],
                    f"p. 224: 'within much of the shockwave'; {100 * p['against_fraction']:.0f} % of the slabs where "
-                   f"|Q| > 10 % of its peak; Q_x between {p['Q_min']:.4f} and {p['Q_max']:.4f} (book: always to the "
-                   f"left, Q_x < 0)"),
+                   f"|Q| > 10 % of its peak; Q_x between {p['Q_min']:.4f} and {p['Q_max']:.4f}"),
+        book_entry("fraction of those slabs where the heat flows to the left (Q_x < 0)", 1.0,
+                   p["leftward_fraction"], "p. 224: 'always to the left, from hot to cold'"),
         book_entry("Hugoniot: e_1 - e_0 against (1/2)(P_1 + P_0)(v_0 - v_1)", p["hugoniot_rhs"], p["hugoniot_lhs"],
                    "p. 221, from the measured states"),
         book_entry("Rayleigh line: slope -dP_xx/dv of the slabs against M^2", p["mass_flux_M"] ** 2,
