@@ -17,7 +17,7 @@ bond by its x-overlap with the slab (`bonds`), A the slab's area and <> the slab
 
 The cold state 0 and the hot state 1 are slab averages away from the front; from them the Hugoniot
 e_1 - e_0 = (1/2)(P_1 + P_0)(v_0 - v_1) and, through the whole front, the Rayleigh line
-P_xx - P_0 = M^2 (v_0 - v), M = rho_0 u_s, are checked [book 7.9, p. 221].
+P_xx - P_0 = M^2 (v_0 - v), M = rho_0 (u_s - w), are checked [book 7.9, p. 221].
 """
 
 from __future__ import annotations
@@ -26,15 +26,14 @@ import json
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry
-from scipy.spatial import cKDTree
-
 from comparisons.solvers import load_scene
 from spam import solver
-from spam.kernels import Kernel
 from spam.core.paths import REFERENCE
+from spam.kernels import Kernel
 
 SCENE = "book-7.9-lucy-shockwave"
 BOOK = json.loads((REFERENCE / "book-7.9-shockwave.json").read_text())
@@ -161,8 +160,7 @@ def states(p: dict, u_s: float, u_out: float) -> dict:
     centre = float(x[np.argmax(rho_s > 0.5 * (1.0 + rho1_bc))])
     slope = np.gradient(rho_s, x)
     width_slope = float((rho1_bc - 1.0) / slope.max())
-    span = x[-1] - x[0]
-    cold = (x < centre - 10.0) & (x > x[0] + 0.0 * span)
+    cold = x < centre - 10.0  # the whole inflow side short of the front
     hot = x > centre + 0.5 * (x[-1] - centre)  # the downstream half of the hot side
     s0 = {k: float(p[k][cold].mean()) for k in ("rho", "u", "P_xx", "P_yy", "e", "T")}
     s1 = {k: float(p[k][hot].mean()) for k in ("rho", "u", "P_xx", "P_yy", "e", "T", "T_xx", "T_yy")}
