@@ -108,7 +108,9 @@ def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cach
 
 def grid_variants(nx: int) -> dict[str, dict]:
     """One change each of the book's grid scene at `nx` zones across (nu = D_T = 0.25, g = 0.02, 100 x 50, insulated
-    sides): the transport coefficients (Ra, Pr), gravity, the box's width and the side walls' thermal rule."""
+    sides): the transport coefficients (Ra, Pr), gravity, the box's width, the side walls' thermal rule, and a
+    uniform heat source q that makes the ceiling's Nusselt number exceed the floor's by q V / (W kappa Delta T / H)
+    = 0.2 and 0.4, the split that SPAM's energy leak shows (N = 5000 and 2450 on the joint path)."""
     return {"book": {},
             "nu, D_T x 0.96": {"effects.viscosity.nu": 0.24, "effects.heat_conduction.D_T": 0.24},
             "nu, D_T x 1.04": {"effects.viscosity.nu": 0.26, "effects.heat_conduction.D_T": 0.26},
@@ -116,7 +118,9 @@ def grid_variants(nx: int) -> dict[str, dict]:
             "D_T x 0.96": {"effects.heat_conduction.D_T": 0.24},
             "g x 1.04": {"effects.gravity.g": [0.0, -0.0208]},
             "width 98": {"domain.upper": [98.0, 50.0], "resolution.nx": nx * 98 // 100},
-            "conducting sides": {"boundaries.sides.thermal": "conducting"}}
+            "conducting sides": {"boundaries.sides.thermal": "conducting"},
+            "heat source 2e-5": {"effects.heat_source": {"q": 2e-5}},
+            "heat source 4e-5": {"effects.heat_source": {"q": 4e-5}}}
 
 
 def grid_sensitivity(nx=100, names=None, cache=Path("runs/grid-cache"), echo=print) -> list[dict]:
@@ -140,6 +144,7 @@ def grid_sensitivity(nx=100, names=None, cache=Path("runs/grid-cache"), echo=pri
         rows.append({"variant": name, "ke_book": grid.ke_book, "ke_change": grid.ke_book / rows[0]["ke_book"] - 1
                      if rows else 0.0, "roll_centres": " ".join(f"{c:.3f}" for c in centres),
                      "centre_to_wall": to_wall, "centre_move": to_wall - rows[0]["centre_to_wall"] if rows else 0.0,
+                     "nusselt_bottom": grid.final["nusselt_bottom"], "nusselt_top": grid.final["nusselt_top"],
                      "wall_seconds": grid.wall_seconds})
     echo(markdown_table(rows))
     return rows

@@ -21,7 +21,8 @@ GAMMA = C_P / C_V
 #: RK4 stability limits on the negative real axis and on the imaginary axis (SPEC A.13.4)
 RK4_REAL_LIMIT = 2.7853
 RK4_IMAGINARY_LIMIT = 2.0 * np.sqrt(2.0)
-BUDGET = 4
+#: time integrals carried in the state: heat in (floor), out (ceiling), through the sides, gravity's work, source heat
+BUDGET = 5
 
 
 @dataclass
@@ -35,6 +36,7 @@ class Model:
     kappa: float | None = None     # or constant conductivity
     gravity: tuple[float, float] = (0.0, 0.0)
     side_conducting: bool = False  # rigid sides: hold T (True) or insulate (False)
+    heat_source: float = 0.0       # uniform heat per unit volume and time, on every node whose T is not held
     zone: np.ndarray = field(init=False, repr=False)
     _out: np.ndarray = field(init=False, repr=False)
 
@@ -77,7 +79,22 @@ class Model:
         node_pass(rho, vx, vy, self.zone, g.dx, g.dy, g.periodic, self.side_conducting,
                           self.gravity[0], self.gravity[1], dvx, dvy, de)
         dbudget[0], dbudget[1], dbudget[2], dbudget[3] = heat_in, heat_out, heat_sides, power
+        dbudget[4] = self._add_heat_source(rho, de) if self.heat_source else 0.0
         return self._out
+
+    def _add_heat_source(self, rho, de) -> float:
+        """de/dt += q / rho_node on the nodes whose temperature is not held (not the walls, nor conducting sides);
+        returns the heat it adds per unit time, by the zone sums the energy is measured with."""
+        g = self.grid
+        padded = np.pad(rho, ((1, 1), (0, 0)), mode="edge")
+        padded = np.concatenate([padded[:, -1:], padded], axis=1) if g.periodic else \
+            np.pad(padded, ((0, 0), (1, 1)), mode="edge")
+        node_rho = 0.25 * (padded[1:, 1:] + padded[1:, :-1] + padded[:-1, 1:] + padded[:-1, :-1])
+        source = np.zeros(g.node_shape)
+        inner = slice(1, -1) if (self.side_conducting and not g.periodic) else slice(None)
+        source[1:-1, inner] = self.heat_source / node_rho[1:-1, inner]
+        de += source
+        return float(np.sum(rho * g.zone_average(source))) * g.dx * g.dy
 
     @property
     def viscous(self) -> bool:
@@ -141,4 +158,5 @@ class Model:
             "heat_out": float(budget[1]),
             "heat_sides": float(budget[2]),
             "gravity_work": float(budget[3]),
+            "source_heat": float(budget[4]),
         }

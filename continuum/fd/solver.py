@@ -82,6 +82,10 @@ SCHEMA = {
         "gravity": {
             "g": Key(list, doc="gravitational acceleration [gx, gy]", length=2, item=float),
         },
+        "heat_source": {
+            "q": Key(float, doc="uniform heat per unit volume and time (not in the book: the size of SPAM's energy "
+                                "leak, for python -m comparisons.diagnose --grid-sensitivity)", check=positive),
+        },
     }, doc="physical terms; a term not listed is not computed"),
 }
 
@@ -124,7 +128,8 @@ def build(scene) -> tuple[Model, np.ndarray, dict]:
     gravity = tuple(fx["gravity"].g) if "gravity" in fx else (0.0, 0.0)
     model = Model(grid, nu=visc.nu if visc else None, eta=visc.eta if visc else None,
                   diffusivity=cond.D_T if cond else None, kappa=cond.kappa if cond else None,
-                  gravity=gravity, side_conducting=b.sides.thermal == "conducting")
+                  gravity=gravity, side_conducting=b.sides.thermal == "conducting",
+                  heat_source=fx["heat_source"].q if "heat_source" in fx else 0.0)
     ini = scene.initial
     e = initial.linear_temperature(grid, b.bottom.temperature, b.top.temperature) * C_V
     vx, vy = initial.roll_velocity(grid, ini.velocity, ini.amplitude)
@@ -199,11 +204,13 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
 
     def observe():
         d = model.diagnostics(clock["y"], nums["conduction_flux"])
-        budget = _energy(model, clock["y"]) - energy0 - (d["heat_in"] - d["heat_out"] + d["heat_sides"] + d["gravity_work"])
+        exchanged = d["heat_in"] - d["heat_out"] + d["heat_sides"] + d["gravity_work"] + d["source_heat"]
+        budget = _energy(model, clock["y"]) - energy0 - exchanged
         row = {"time": clock["t"], "kinetic_energy": d["kinetic_energy"], "nusselt_bottom": d["nusselt_bottom"],
                "nusselt_top": d["nusselt_top"], "max_speed": d["max_speed"], "mass": d["mass"],
                "energy_change": _energy(model, clock["y"]) - energy0, "heat_in": d["heat_in"],
                "heat_out": d["heat_out"], "heat_sides": d["heat_sides"], "gravity_work": d["gravity_work"],
+               "source_heat": d["source_heat"],
                "energy_budget_residual": budget}
         detector.update(clock["t"], row)
         return row

@@ -50,19 +50,24 @@ def test_grid_levels_refuse_odd_zone_counts(capsys):
     assert "--grid-levels" in capsys.readouterr().err
 
 
-def test_the_grids_roll_centres_hardly_move_with_the_transport_coefficients(tmp_path):
+def test_the_grids_roll_centres_move_with_a_heat_source_not_with_the_transport_coefficients(tmp_path):
     """`diagnose --grid-sensitivity` on the 50 x 25 grid: lowering nu and D_T by 4 % (Ra up 8.5 %) raises the KE by
     about 1.4 % but moves the roll centres by less than 0.1 book lengths (100 x 50: 0.025, README); conducting side
-    walls move them more than 0.4 away from the walls (100 x 50: 0.66). So an error of a few per cent in SPAM's
-    viscosity or conduction cannot move its rolls by the 1-2 book lengths the comparison finds."""
+    walls move them more than 0.4 away from the walls (measured 0.85; 100 x 50: 0.66). A uniform heat source that
+    splits the Nusselt numbers by 0.4, as SPAM's energy leak does at N = 2450, moves them more than 0.7 towards the
+    walls (measured 1.10): so a leak of that size can move SPAM's rolls as far as the comparison finds, and an
+    error of a few per cent in its viscosity or conduction cannot."""
     from comparisons.diagnose import grid_sensitivity
 
-    book, transport, sides = grid_sensitivity(50, ["nu, D_T x 0.96", "conducting sides"], cache=tmp_path,
-                                              echo=lambda *_: None)
+    book, transport, sides, heated = grid_sensitivity(50, ["nu, D_T x 0.96", "conducting sides", "heat source 4e-5"],
+                                                      cache=tmp_path, echo=lambda *_: None)
     assert book["variant"] == "book" and book["centre_move"] == 0.0
     assert transport["ke_change"] == pytest.approx(0.014, abs=0.005)
     assert abs(transport["centre_move"]) < 0.1
     assert sides["centre_move"] > 0.4
+    assert heated["centre_move"] < -0.7
+    split = (heated["nusselt_top"] - heated["nusselt_bottom"]) - (book["nusselt_top"] - book["nusselt_bottom"])
+    assert split == pytest.approx(0.4 * 49 / 50, rel=0.05)  # q V / rest heat on the nodes whose T is free
 
 
 def test_grid_sensitivity_names_its_variants(capsys):
