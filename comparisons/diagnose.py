@@ -19,6 +19,11 @@ and how far the grid's roll centres and kinetic energy move when one parameter o
 transport coefficients, gravity, the box's width, the side walls' thermal rule),
 
     python -m comparisons.diagnose --grid-sensitivity
+
+and where SPAM's roll centres settle when one setting of its scheme changes (comparisons/rayleigh_benard/
+sensitivity.py),
+
+    python -m comparisons.diagnose --spam-sensitivity
 """
 
 from __future__ import annotations
@@ -28,6 +33,8 @@ import json
 from pathlib import Path
 
 import numpy as np
+
+from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, grid_sensitivity, grid_variants, spam_sensitivity
 
 
 def transport_rate(scene, y: np.ndarray, effect: str) -> float:
@@ -106,50 +113,6 @@ def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cach
     return rows
 
 
-def grid_variants(nx: int) -> dict[str, dict]:
-    """One change each of the book's grid scene at `nx` zones across (nu = D_T = 0.25, g = 0.02, 100 x 50, insulated
-    sides): the transport coefficients (Ra, Pr), gravity, the box's width, the side walls' thermal rule, and a
-    uniform heat source q that makes the ceiling's Nusselt number exceed the floor's by q V / (W kappa Delta T / H)
-    = 0.2 and 0.4, the split that SPAM's energy leak shows (N = 5000 and 2450 on the joint path)."""
-    return {"book": {},
-            "nu, D_T x 0.96": {"effects.viscosity.nu": 0.24, "effects.heat_conduction.D_T": 0.24},
-            "nu, D_T x 1.04": {"effects.viscosity.nu": 0.26, "effects.heat_conduction.D_T": 0.26},
-            "nu x 0.96": {"effects.viscosity.nu": 0.24},
-            "D_T x 0.96": {"effects.heat_conduction.D_T": 0.24},
-            "g x 1.04": {"effects.gravity.g": [0.0, -0.0208]},
-            "width 98": {"domain.upper": [98.0, 50.0], "resolution.nx": nx * 98 // 100},
-            "conducting sides": {"boundaries.sides.thermal": "conducting"},
-            "heat source 2e-5": {"effects.heat_source": {"q": 2e-5}},
-            "heat source 4e-5": {"effects.heat_source": {"q": 4e-5}}}
-
-
-def grid_sensitivity(nx=100, names=None, cache=Path("runs/grid-cache"), echo=print) -> list[dict]:
-    """How far the grid's roll centres and kinetic energy move when one physical parameter changes (`grid_variants`,
-    or those of them named): a SPAM error of the same size in that term would move SPAM's rolls as far.
-    `centre_to_wall` is the mean distance of the two roll centres from their side walls at mid-height."""
-    from comparisons.rayleigh_benard import grid_reference, roll_centres
-    from comparisons.report import markdown_table
-
-    variants = grid_variants(nx)
-    unknown = sorted(set(names or ()) - set(variants))
-    if unknown:
-        raise ValueError(f"grid variant(s) {unknown}: expected some of {', '.join(variants)}")
-    rows = []
-    for name in ["book", *[n for n in (names or variants) if n != "book"]]:
-        grid = grid_reference("rigid", nx, cache=cache, progress=False, changes=variants[name])
-        x, y = grid.nodes()
-        mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
-        centres = roll_centres(grid.fields()[1][mid], x[mid])
-        to_wall = float(np.mean(np.minimum(centres - x[mid, 0], x[mid, -1] - centres)))
-        rows.append({"variant": name, "ke_book": grid.ke_book, "ke_change": grid.ke_book / rows[0]["ke_book"] - 1
-                     if rows else 0.0, "roll_centres": " ".join(f"{c:.3f}" for c in centres),
-                     "centre_to_wall": to_wall, "centre_move": to_wall - rows[0]["centre_to_wall"] if rows else 0.0,
-                     "nusselt_bottom": grid.final["nusselt_bottom"], "nusselt_top": grid.final["nusselt_top"],
-                     "wall_seconds": grid.wall_seconds})
-    echo(markdown_table(rows))
-    return rows
-
-
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m comparisons.diagnose", description=__doc__.split("\n\n")[0])
     p.add_argument("out", nargs="?", help="folder of a finished `spamcv compare rayleigh-benard` run")
@@ -158,12 +121,18 @@ def main(argv=None) -> int:
     p.add_argument("--grid-sensitivity", nargs="*", metavar="VARIANT",
                    help="instead: how far the grid's roll centres and KE move when one parameter changes (all "
                         f"variants, or those named: {', '.join(grid_variants(100))})")
+    p.add_argument("--spam-sensitivity", nargs="*", metavar="VARIANT",
+                   help="instead: where SPAM's roll centres settle when one setting of its scheme changes (N = 2450, "
+                        f"h/dx = 2.523, recommended+shifting, t = 900; all variants, or those named: "
+                        f"{', '.join(SPAM_VARIANTS)})")
     args = p.parse_args(argv)
-    if args.grid_sensitivity is not None:
+    if args.grid_sensitivity is not None or args.spam_sensitivity is not None:
+        study, names = (grid_sensitivity, args.grid_sensitivity) if args.grid_sensitivity is not None else \
+            (spam_sensitivity, args.spam_sensitivity)
         try:
-            grid_sensitivity(names=args.grid_sensitivity or None)
+            study(names=names or None)
         except ValueError as exc:
-            p.error(f"option --grid-sensitivity: {exc}")
+            p.error(f"option --{study.__name__.replace('_', '-')}: {exc}")
     elif args.grid_levels:
         if any(nx < 10 or nx % 2 for nx in args.grid_levels):
             p.error(f"option --grid-levels: {args.grid_levels} must be even zone counts of at least 10")
@@ -171,7 +140,7 @@ def main(argv=None) -> int:
     elif args.out:
         diagnose(Path(args.out))
     else:
-        p.error("give the folder of a finished comparison, --grid-levels or --grid-sensitivity")
+        p.error("give the folder of a finished comparison, --grid-levels, --grid-sensitivity or --spam-sensitivity")
     return 0
 
 

@@ -57,7 +57,7 @@ def test_the_grids_roll_centres_move_with_a_heat_source_not_with_the_transport_c
     splits the Nusselt numbers by 0.4, as SPAM's energy leak does at N = 2450, moves them more than 0.7 towards the
     walls (measured 1.10): so a leak of that size can move SPAM's rolls as far as the comparison finds, and an
     error of a few per cent in its viscosity or conduction cannot."""
-    from comparisons.diagnose import grid_sensitivity
+    from comparisons.rayleigh_benard.sensitivity import grid_sensitivity
 
     book, transport, sides, heated = grid_sensitivity(50, ["nu, D_T x 0.96", "conducting sides", "heat source 4e-5"],
                                                       cache=tmp_path, echo=lambda *_: None)
@@ -77,3 +77,19 @@ def test_grid_sensitivity_names_its_variants(capsys):
         main(["--grid-sensitivity", "Ra x 2"])
     err = capsys.readouterr().err
     assert "'Ra x 2'" in err and "conducting sides" in err
+
+
+def test_a_spam_variant_changes_its_keys_and_nothing_else():
+    """`diagnose --spam-sensitivity` runs the comparison's case with scene keys changed: the variant's scene has
+    them, and is otherwise the case's."""
+    from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, Variant
+    from comparisons.rayleigh_benard.sweep import Case, Options
+
+    options = Options(t_book=10.0)
+    changes = SPAM_VARIANTS["shifting coefficient 0.05"]
+    variant = Variant(450, 3.0, "dynamic", "recommended+shifting", changes=tuple(sorted(changes.items())))
+    case = Case(450, 3.0, "dynamic", "recommended+shifting")
+    assert variant.scene(options).effects.particle_shifting.coefficient == 0.05
+    assert case.scene(options).effects.particle_shifting.coefficient == 0.1
+    assert variant.scene(options).replace({"effects.particle_shifting.coefficient": 0.1}).values.raw() == \
+        case.scene(options).values.raw()
