@@ -154,13 +154,26 @@ RB, SOLIDS = ("rayleigh-benard",), ("tension", "penetration")
 COMPARE_OPTIONS = {"--N": RB, "--sweep": RB, "--walls": RB, "--remedy": RB, "--sides": RB, "--start-from": RB,
                    "--dt": RB, "--integrator": RB, "--T-floor": RB, "--grid": RB, "--json": RB, "--dx": SOLIDS, "--dt-dx": SOLIDS,
                    "--fe-element": SOLIDS, "--spam-set": SOLIDS, "--t-load": ("tension",),
-                   "--speed": ("penetration",), "--threshold": ("penetration",)}
+                   "--speed": ("penetration",), "--threshold": ("penetration",), "--executor": RB, "--workers": RB,
+                   "--scheduler": RB}
+
+
+def sweep_executor(args):
+    """The executor of a sweep's runs (--executor, --workers, --scheduler, --threads), checked; an error where the
+    command runs no sweep (--rescore)."""
+    from comparisons.executors import executor_of
+
+    given = [f for f in ("--executor", "--workers", "--scheduler") if getattr(args, f[2:]) is not None]
+    if given and getattr(args, "rescore", False):
+        raise OptionError(f"option {given[0]} runs the runs of a sweep; --rescore runs none (leave it out)")
+    return executor_of(args.executor, args.workers, args.threads, args.scheduler)
 
 
 def cmd_compare(args) -> int:
     from comparisons import rayleigh_benard as rb
 
     not_applicable(args, args.problem, COMPARE_OPTIONS)
+    executor = sweep_executor(args)
     out = Path(args.out or Path("runs") / f"compare-{args.problem}")
     if args.rescore:
         if not (out / "comparison.json").is_file():
@@ -197,7 +210,7 @@ def cmd_compare(args) -> int:
     staged = Staged(out, keep=("cache", "runs"))  # the grid reference cached by code version and the run store
     with staged as tmp:
         report = rb.compare(cases, options, args.grid or 100, tmp, args.json, progress=not args.quiet,
-                            earlier=staged.left_over("runs"))
+                            earlier=staged.left_over("runs"), executor=executor)
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 
@@ -210,10 +223,11 @@ def _exit_code(rows) -> int:
 def cmd_verify(args) -> int:
     from comparisons.verify.sweep import verify
 
+    executor = sweep_executor(args)
     out = output_folder(args.out or Path("runs") / ("verify-quick" if args.quick else "verify"), overwrite=True)
     _threads(args.threads)
     verify(tuple(args.flows), tuple(args.remedy), tuple(args.paths), args.quick, args.walls, out,
-           progress=not args.quiet)
+           progress=not args.quiet, executor=executor)
     return 0
 
 
@@ -358,6 +372,7 @@ def _compare(sub) -> None:
     c.add_argument("--max-memory", type=memory_size, dest="max_memory", metavar="SIZE", help=MAX_MEMORY)
     c.add_argument("--json", metavar="PATH", help="also write the rows, fits and work-precision table as JSON")
     c.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
+    _executor_options(c)
     c.add_argument("--rescore", action="store_true",
                    help="re-evaluate the errors of the finished runs in --out with the current code (no new runs)")
     c.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -393,6 +408,22 @@ def _rayleigh_benard_options(c) -> None:
                         "1 (tension t_load 500); about a minute each")
 
 
+def _executor_options(p) -> None:
+    """--executor, --workers and --scheduler: where the independent runs of a sweep run (comparisons/executors.py)."""
+    from comparisons.executors import EXECUTORS
+
+    p.add_argument("--executor", choices=list(EXECUTORS),
+                   help="rayleigh-benard, verify: run the sweep's runs one after another (serial, the default), on "
+                        "--workers processes, or on Dask (a local cluster, or --scheduler); the same rows either "
+                        "way, each run kept in the run store")
+    p.add_argument("--workers", type=positive_int,
+                   help="processes or dask: runs at a time (default: the cores / --threads); --workers x "
+                        "--threads at most the machine's cores (--threads 0: the cores shared among the workers)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="dask: the scheduler of a running cluster (e.g. tcp://127.0.0.1:8786) instead of a local "
+                        "one; its workers must see --out")
+
+
 def _verify(sub) -> None:
     """`spamcv verify`: the verification flows of the SPAM fluid."""
     v = sub.add_parser("verify", help="verification flows of the SPAM fluid: errors, observed orders, cost",
@@ -413,6 +444,7 @@ def _verify(sub) -> None:
     v.add_argument("--quick", action="store_true", help="coarse resolutions (n = 16, 24, 32 or 12, 18, 24), what CI runs")
     v.add_argument("--out", metavar="DIR", help="output folder (default runs/verify, runs/verify-quick)")
     v.add_argument("--threads", type=threads, default=0, help="numba threads (default: all cores)")
+    _executor_options(v)
     v.add_argument("--quiet", action="store_true", help="no progress bar")
     v.set_defaults(func=cmd_verify)
 

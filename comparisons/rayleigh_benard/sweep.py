@@ -196,7 +196,7 @@ class Comparison:
         from spam.core.result import provenance
 
         self.out, self.grid, self.json_path = out, grid, json_path
-        self.rows, self.histories, self.run_dirs = [grid_row(grid)], {}, {}
+        self.rows, self.histories, self.run_dirs, self._added = [grid_row(grid)], {}, {}, []
         self.meta = {"provenance": provenance(), "grid": {
             "nx": grid.nx, "ny": grid.ny, "sides": grid.sides, "ke_book": grid.ke_book,
             "converged": grid.converged.get("kinetic_energy", {}),
@@ -204,10 +204,14 @@ class Comparison:
             "dt": options.dt, "t_book": options.t_book, "start": options.start, "T_floor": options.T_floor}
         self.report = {}
 
-    def add(self, case: Case, run: dict, folder: Path):
-        self.rows.append(run["row"])
-        self.histories[case.label] = (run["t_book"], run["ke_book"])
-        self.run_dirs[case.label] = str(folder.relative_to(self.out))
+    def add(self, case: Case, run: dict, folder: Path, position: int | None = None):
+        """The run's row, history and folder, in its `position` in the sweep (default: after the others), so that
+        runs finishing in another order still give the serial order."""
+        self._added.append((len(self._added) if position is None else position, case, run, folder))
+        self._added.sort(key=lambda added: added[0])
+        self.rows[1:] = [run["row"] for _, _, run, _ in self._added]
+        self.histories = {case.label: (run["t_book"], run["ke_book"]) for _, case, run, _ in self._added}
+        self.run_dirs = {case.label: str(folder.relative_to(self.out)) for _, case, _, folder in self._added}
         self.write()
 
     def write(self):
@@ -261,13 +265,31 @@ def _predicted_costs(cases: list[Case], options: Options, store: RunStore, start
     return cost
 
 
-def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Path("runs/compare-rayleigh-benard"),
-            json_path=None, progress=True, echo=print, earlier=()) -> dict:
-    """Grid reference, predicted cost, then one SPAM run per case (`cases_of`), each kept in the run store
-    out/runs (which reuses the runs it, or the stores `earlier`, hold and resumes the stopped ones); rows written
-    after every run so that Ctrl-C keeps what is finished. Returns {rows, fits, work_precision, ...}."""
+def sweep_run(case: Case, grid: GridReference, options: Options, stores: tuple, start: str, progress: bool,
+              echo=print) -> dict:
+    """One run of a sweep through the run store `stores` (its folder and the earlier ones): its row and KE
+    history (book units), or those of a blow-up; what a worker of an executor runs (comparisons/executors.py)."""
     from spam.core.result import SimulationError
 
+    store = RunStore(*stores, echo=echo)
+    try:
+        run = run_spam(case, grid, options, store, progress=progress)
+    except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
+        echo(f"{case}: {exc}")
+        run = blown_up(case, grid, options, store.place(case.scene(options), start), str(exc))
+    return {k: run[k] for k in ("row", "t_book", "ke_book")}
+
+
+def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Path("runs/compare-rayleigh-benard"),
+            json_path=None, progress=True, echo=print, earlier=(), executor=None) -> dict:
+    """Grid reference, predicted cost, then one SPAM run per case (`cases_of`), each kept in the run store
+    out/runs (which reuses the runs it, or the stores `earlier`, hold and resumes the stopped ones), run by
+    `executor` (comparisons.executors.Executor, default serial); rows written after every run, in the order of
+    `cases` whatever the order of finishing, so that Ctrl-C keeps what is finished. Returns {rows, fits,
+    work_precision, ...}."""
+    from comparisons.executors import Executor
+
+    executor = executor or Executor()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     store = RunStore(out / "runs", earlier, echo)
@@ -278,16 +300,13 @@ def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Pa
     start = start_of(options, grid)
     cost = _predicted_costs(cases, options, store, start, echo)
     table = Comparison(out, grid, options, json_path)
+    folders = [store.place(case.scene(options), start) for case in cases]
+    tasks = [(case, grid, options, (store.folder, store.earlier), start, progress and executor.serial)
+             for case in cases]
     try:
-        for case, predicted in zip(cases, cost):
-            folder = store.place(case.scene(options), start)
-            try:
-                run = run_spam(case, grid, options, store, progress=progress)
-            except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
-                echo(f"{case}: {exc}")
-                run = blown_up(case, grid, options, folder, str(exc))
-            run["row"]["predicted_seconds"] = predicted
-            table.add(case, run, folder)
+        for i, run in executor.map(sweep_run, tasks, [str(c) for c in cases], folders, echo):
+            run["row"]["predicted_seconds"] = cost[i]
+            table.add(cases[i], run, folders[i], i)
     finally:
         table.write()
         table.print(echo)

@@ -57,6 +57,11 @@ def run_case(flow, n: int, h_dx: float, remedy: str, walls: str | None) -> dict:
             "particle_updates_per_second": result.counters["particle_updates_per_second"], "status": "finished"}
 
 
+def flow_run(name: str, n: int, h_dx: float, remedy: str, walls: str | None, echo=print) -> dict:
+    """`run_case` of the flow named `name`: what a worker of an executor runs (comparisons/executors.py)."""
+    return run_case(FLOWS[name], n, h_dx, remedy, walls)
+
+
 def _key(row) -> tuple:
     return row["flow"], row["remedy"], row["walls"], row["n"], row["h_dx"]
 
@@ -79,8 +84,10 @@ def orders(rows: list[dict]) -> list[dict]:
 
 
 def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, walls=None,
-           out=Path("runs/verify"), echo=print, progress=True) -> dict:
-    """Run the sweep (skipping runs already in out/rows.jsonl) and write the tables; returns {rows, orders}."""
+           out=Path("runs/verify"), echo=print, progress=True, executor=None) -> dict:
+    """Run the sweep (skipping runs already in out/rows.jsonl) with `executor` (comparisons.executors.Executor,
+    default serial; the rows in the plan's order whatever the order of finishing) and write the tables; returns
+    {rows, orders}."""
     from comparisons.report import markdown_table, write_csv
     from spam.core.jsonio import dumps, nan_for_null, write_json
     from spam.core.result import provenance
@@ -101,18 +108,24 @@ def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, wal
             for remedy in remedies:
                 for path in paths:
                     plan += [(flow, n, h_dx_of(flow, n, path, quick), remedy, rule, path) for n in flow_sizes(flow, quick)]
-    rows = []
     from tqdm import tqdm
 
+    from comparisons.executors import Executor
+
+    executor = executor or Executor()
+    keys = [(flow.name, remedy, rule or "periodic", n, h_dx) for flow, n, h_dx, remedy, rule, _ in plan]
+    todo = [i for i, key in enumerate(keys) if key not in done and key not in keys[:i]]  # each key runs once
+    tasks = [(plan[i][0].name, *plan[i][1:5]) for i in todo]
+    names = [f"{flow.name} n = {n}, h/dx = {h_dx:g}, {remedy}, {rule or 'periodic'}"
+             for flow, n, h_dx, remedy, rule, _ in (plan[i] for i in todo)]
     with tqdm(total=len(plan), desc="verify", disable=not progress, leave=False) as bar:
-        for flow, n, h_dx, remedy, rule, path in plan:
-            key = (flow.name, remedy, rule or "periodic", n, h_dx)
-            if key not in done:
-                done[key] = run_case(flow, n, h_dx, remedy, rule)
-                with log.open("a") as f:
-                    f.write(dumps(done[key], indent=None) + "\n")
-            rows.append({**done[key], "path": path})
+        bar.update(len(plan) - len(todo))
+        for j, row in executor.map(flow_run, tasks, names, echo=bar.write if progress else echo):
+            done[keys[todo[j]]] = row
+            with log.open("a") as f:
+                f.write(dumps(row, indent=None) + "\n")
             bar.update(1)
+    rows = [{**done[key], "path": step[5]} for key, step in zip(keys, plan)]
     fits = orders(rows)
     write_csv(out / "rows.csv", rows)
     write_csv(out / "orders.csv", fits)
