@@ -61,6 +61,8 @@ class Executor:
         for i, k in enumerate(keys):
             first.setdefault(k, []).append(i)
         groups = list(first.values())
+        if not groups:  # nothing left to run: no pool or cluster is started
+            return
         started, done = time.perf_counter(), 0
         for g, (result, lines) in self._unordered(task, [args[group[0]] for group in groups]):
             for line in lines:
