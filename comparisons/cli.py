@@ -154,8 +154,8 @@ RB, SOLIDS = ("rayleigh-benard",), ("tension", "penetration")
 COMPARE_OPTIONS = {"--N": RB, "--sweep": RB, "--walls": RB, "--remedy": RB, "--sides": RB, "--start-from": RB,
                    "--dt": RB, "--integrator": RB, "--T-floor": RB, "--grid": RB, "--json": RB, "--dx": SOLIDS, "--dt-dx": SOLIDS,
                    "--fe-element": SOLIDS, "--spam-set": SOLIDS, "--t-load": ("tension",),
-                   "--speed": ("penetration",), "--threshold": ("penetration",), "--executor": RB, "--workers": RB,
-                   "--scheduler": RB}
+                   "--speed": ("penetration",), "--threshold": ("penetration",), "--executor": RB + SOLIDS,
+                   "--workers": RB + SOLIDS, "--scheduler": RB + SOLIDS}
 
 
 def sweep_executor(args):
@@ -189,7 +189,7 @@ def cmd_compare(args) -> int:
         return 0
     output_folder(out, args.overwrite)
     if args.problem in SOLIDS:
-        return compare_solid(args, out)
+        return compare_solid(args, out, executor)
     json_file(args.json)
     if args.quick and args.sweep is not None:
         raise OptionError(f"option --sweep = {args.sweep!r} does not apply with --quick (N = 450 and 1250 at the "
@@ -231,7 +231,7 @@ def cmd_verify(args) -> int:
     return 0
 
 
-def compare_solid(args, out: Path) -> int:
+def compare_solid(args, out: Path, executor=None) -> int:
     from comparisons import solids
 
     dxs = tuple(args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5]))
@@ -247,7 +247,7 @@ def compare_solid(args, out: Path) -> int:
     with staged as tmp:
         report = solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
                                 progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set,
-                                earlier=staged.left_over("runs"))
+                                earlier=staged.left_over("runs"), executor=executor)
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])
 
@@ -413,7 +413,7 @@ def _executor_options(p) -> None:
     from comparisons.executors import EXECUTORS
 
     p.add_argument("--executor", choices=list(EXECUTORS),
-                   help="rayleigh-benard, verify: run the sweep's runs one after another (serial, the default), on "
+                   help="run the sweep's runs one after another (serial, the default), on "
                         "--workers processes, or on Dask (a local cluster, or --scheduler); the same rows either "
                         "way, each run kept in the run store")
     p.add_argument("--workers", type=positive_int,

@@ -218,6 +218,16 @@ def spam_tension_history(result, scene, dx: float) -> dict:
             "neck_position": neck_position(x0[:, 0], x, int(round(length0 / dx)) // 4)}
 
 
+def solid_run(problem: str, method: str, size: float, h_dx: float, dt_dx: float, shared: dict, stores: tuple,
+              progress: bool, extra=(), echo=print) -> dict:
+    """One run of a sweep, FE at element size `size` or SPAM at spacing `size`, through the run store `stores` (its
+    folder and the earlier ones): what a worker of an executor runs (comparisons/executors.py)."""
+    store = RunStore(*stores, echo=echo)
+    if method == "fe":
+        return run_fe(problem, size, shared, store, progress)
+    return run_spam(problem, size, h_dx, dt_dx, shared, store, progress, extra)
+
+
 # ---- the comparison -------------------------------------------------------------------------------
 
 COLUMNS = ("problem", "method", "resolution", "dx", "N", "h", "h_dx", "status", "wall_s", "updates_per_second",
@@ -257,10 +267,14 @@ def score(rows: list[dict], curves: dict, problem: str) -> None:
 def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_element=None,
             t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
             out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False, spam_set=(),
-            earlier=()) -> dict:
+            earlier=(), executor=None) -> dict:
     """FE at each element size in `fe_element` (the finest is the reference), then SPAM at each spacing dx and
     each h/dx, each run kept in the run store out/runs (which reuses the runs it, or the stores `earlier`, hold
-    and resumes the stopped ones); rows written after each run (Ctrl-C keeps them)."""
+    and resumes the stopped ones) and run by `executor` (comparisons.executors.Executor, default serial; the
+    threshold bisection runs after them, one run at a time); rows written after each run, in this order whatever
+    the order of finishing (Ctrl-C keeps them)."""
+    from comparisons.executors import Executor
+
     h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
     from comparisons.report import markdown_table, write_csv
     from spam.core.jsonio import write_json
@@ -277,22 +291,29 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     report = {"problem": problem, "shared": shared, "h_dx": list(h_dxs), "dt_dx": dt_dx, "spam_set": list(spam_set),
               "provenance": provenance()}
 
-    def record(tag, res):
-        row = {"problem": problem, **res["row"]}
-        rows.append(row)
-        curves[tag] = {k: list(map(float, v)) for k, v in res["curve"].items()}
+    executor, finished = executor or Executor(), {}
+    plan = [(f"fe-{element:g}", "fe", element, float("nan")) for element in fe_elements] + [
+        (f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else ""), "spam", dx, h) for dx in dxs for h in h_dxs]
+
+    def record(i, res):
+        """The rows and curves of the runs finished so far, in the plan's order, scored."""
+        finished[i] = res
+        rows[:] = [{"problem": problem, **finished[j]["row"]} for j in sorted(finished)]
+        curves.clear()
+        curves.update({plan[j][0]: {k: list(map(float, v)) for k, v in finished[j]["curve"].items()}
+                       for j in sorted(finished)})
         score(rows, curves, problem)
         report.update(rows=rows, fits=fits(rows, problem), curves=curves)
         write_csv(out / "rows.csv", rows)
         write_json(out / "comparison.json", report)
 
     started = time.perf_counter()
-    for element in fe_elements:
-        record(f"fe-{element:g}", run_fe(problem, element, shared, store, progress))
-    for dx in dxs:
-        for h in h_dxs:
-            tag = f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else "")
-            record(tag, run_spam(problem, dx, h, dt_dx, shared, store, progress, spam_set))
+    tasks = [(problem, method, size, h, dt_dx, shared, (store.folder, store.earlier), progress and executor.serial,
+              spam_set) for _, method, size, h in plan]
+    names = [f"{method} {'element' if method == 'fe' else 'dx'} {size:g}" + ("" if method == "fe" else f", h/dx {h:g}")
+             for _, method, size, h in plan]
+    for i, res in executor.map(solid_run, tasks, names, echo=echo):
+        record(i, res)
     if threshold and problem == "penetration":
         report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, store, echo)
         write_json(out / "comparison.json", report)

@@ -103,6 +103,33 @@ def test_verify_on_processes_gives_the_serial_rows(tmp_path, one_thread, monkeyp
     np.testing.assert_equal(again["rows"], parallel["rows"])
 
 
+def test_solid_comparison_on_processes_gives_the_serial_rows(tmp_path):
+    """`compare penetration` (FE and SPAM at element size and spacing 2, 20 time units) serially and with
+    `--executor processes --workers 2 --threads 1`: the same rows in the same order (FE first) and curves; the
+    processes sweep says one line per finished run."""
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    def compare(out, *more):
+        argv = ["compare", "penetration", "--dx", "2", "--fe-element", "2", "--t-end", "20", "--quiet",
+                "--threads", "1", "--out", str(out), *more]
+        done = subprocess.run([sys.executable, "-m", "comparisons.cli", *argv], cwd=ROOT, capture_output=True,
+                              text=True, timeout=600, env=dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1"))
+        assert done.returncode == 0, done.stdout + done.stderr
+        return done.stdout, json.loads((out / "comparison.json").read_text())
+
+    _, serial = compare(tmp_path / "serial")
+    said, parallel = compare(tmp_path / "processes", "--executor", "processes", "--workers", "2")
+    timing = ("wall_s", "updates_per_second")
+    rows = [[{k: v for k, v in r.items() if k not in timing} for r in report["rows"]] for report in (serial, parallel)]
+    assert rows[0] == rows[1]
+    assert [r["method"] for r in parallel["rows"]] == ["fe", "spam"]
+    assert parallel["curves"] == serial["curves"] and parallel["fits"] == serial["fits"]
+    assert said.count("finished ") == 2 and "finished 2 of 2: " in said
+
+
 @dataclass(frozen=True)
 class CheckpointedCase(rb.Case):
     """A case whose run writes a checkpoint every 10 steps, without a Verlet skin (so that a resumed run ends bit
