@@ -3,7 +3,8 @@ and the behaviour before there was a choice), in a pool of `--workers` processes
 concurrent.futures), or on Dask (`dask`: a LocalCluster of `--workers` processes, or the scheduler at
 `--scheduler ADDRESS`).
 
-A run is a call `task(*args, echo=...)` of a module-level function whose arguments and result pickle. Each run
+A run is a call `task(*args, echo=...)` of a module-level function whose arguments and result pickle;
+`Executor.run` hands each result to the sweep's `done(index, result)`. Each run
 still goes through the sweep's own store (the run store OUT/runs/<hash>/ of `compare`, rows.jsonl of `verify`),
 so a sweep that was killed, or whose worker was, resumes its stopped runs and reuses its finished ones when run
 again. The main process takes the results as they finish, says one line per finished run (with the lines the run
@@ -46,14 +47,15 @@ class Executor:
     def serial(self) -> bool:
         return self.kind == "serial"
 
-    def map(self, task, args: list[tuple], names=None, keys=None, echo=print):
-        """Yield (index, result) of `task(*args[index], echo=...)` for every index, in the order the runs finish.
-        Serial: in order, in this process, `echo` said as it goes. Otherwise each run's lines are said when it
-        finishes, then 'finished k of n: NAME (elapsed)'. Runs with the same `keys` entry run once and yield the
-        same result (a copy) for each of their indices: two workers never write one run folder."""
+    def run(self, task, args: list[tuple], done, names=None, keys=None, echo=print) -> None:
+        """Run `task(*args[index], echo=...)` for every index and call `done(index, result)` in the main process
+        as each run finishes. Serial: in order, in this process, `echo` said as it goes. Otherwise each run's lines
+        are said when it finishes, then 'finished k of n: NAME (...)'. Runs with the same `keys` entry run once
+        and give the same result (a copy) to each of their indices: two workers never write one run folder. An
+        exception in `done`, Ctrl-C or SIGTERM stops the runs still going (each writes its checkpoint)."""
         if self.serial:
             for i, a in enumerate(args):
-                yield i, task(*a, echo=echo)
+                done(i, task(*a, echo=echo))
             return
         names = names or [f"run {i + 1}" for i in range(len(args))]
         keys = keys or list(range(len(args)))
@@ -63,15 +65,19 @@ class Executor:
         groups = list(first.values())
         if not groups:  # nothing left to run: no pool or cluster is started
             return
-        started, done = time.perf_counter(), 0
-        for g, (result, lines) in self._unordered(task, [args[group[0]] for group in groups]):
-            for line in lines:
-                echo(line)
-            for n, i in enumerate(groups[g]):
-                done += 1
-                echo(f"finished {done} of {len(args)}: {names[i]} ({time.perf_counter() - started:.1f} s into the "
-                     f"sweep, {self.kind})")
-                yield i, result if n == 0 else copy.deepcopy(result)
+        started, finished = time.perf_counter(), 0
+        results = self._unordered(task, [args[group[0]] for group in groups])
+        try:
+            for g, (result, lines) in results:
+                for line in lines:
+                    echo(line)
+                for n, i in enumerate(groups[g]):
+                    finished += 1
+                    echo(f"finished {finished} of {len(args)}: {names[i]} ({time.perf_counter() - started:.1f} s "
+                         f"into the sweep, {self.kind})")
+                    done(i, result if n == 0 else copy.deepcopy(result))
+        finally:
+            results.close()  # now, not when the generator is collected: the pool or cluster stops here
 
     def _unordered(self, task, args):
         """(index, (result, lines)) as each run finishes, on the pool or cluster."""
@@ -94,14 +100,29 @@ def _remote(threads: int, task, args):
     return task(*args, echo=lines.append), lines
 
 
+def _stop_on_sigterm():
+    """A worker process ignores Ctrl-C (the terminal sends it to every process of the group) and takes SIGTERM
+    like Ctrl-C, as `spamcv` does: the main process sends it once, and the run writes its state and checkpoint."""
+    import signal
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, interrupt)
+
+
 def _on_processes(ex: Executor, task, args):
+    """On a pool of ex.workers spawned processes; a Ctrl-C or SIGTERM of the main process stops the runs (each
+    writes its checkpoint) before it goes on up."""
     import multiprocessing
+    import signal
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
     # spawn, not fork: the main process has numba's thread pool running, which a forked child cannot use
     pool = ProcessPoolExecutor(max_workers=min(ex.workers, len(args)) or 1,
-                               mp_context=multiprocessing.get_context("spawn"))
+                               mp_context=multiprocessing.get_context("spawn"), initializer=_stop_on_sigterm)
     try:
         pending = {pool.submit(_remote, ex.threads, task, a): i for i, a in enumerate(args)}
         while pending:
@@ -114,6 +135,13 @@ def _on_processes(ex: Executor, task, args):
                     raise RuntimeError("a worker process of the sweep died (killed, or out of memory); run the "
                                        "same command again: the finished runs are reused and the stopped ones "
                                        "resume from their checkpoints") from None
+    except (KeyboardInterrupt, GeneratorExit):  # Ctrl-C here, or the sweep stopped while its runs go on
+        for pid in list(getattr(pool, "_processes", None) or {}):  # the pool's worker processes, by pid
+            try:
+                os.kill(pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 

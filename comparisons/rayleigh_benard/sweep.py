@@ -303,10 +303,12 @@ def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Pa
     folders = [store.place(case.scene(options), start) for case in cases]
     tasks = [(case, grid, options, (store.folder, store.earlier), start, progress and executor.serial)
              for case in cases]
+    def done(i, run):
+        run["row"]["predicted_seconds"] = cost[i]
+        table.add(cases[i], run, folders[i], i)
+
     try:
-        for i, run in executor.map(sweep_run, tasks, [str(c) for c in cases], folders, echo):
-            run["row"]["predicted_seconds"] = cost[i]
-            table.add(cases[i], run, folders[i], i)
+        executor.run(sweep_run, tasks, done, [str(c) for c in cases], folders, echo)
     finally:
         table.write()
         table.print(echo)

@@ -119,12 +119,14 @@ def verify(flows=tuple(FLOWS), remedies=("book",), paths=PATHS, quick=False, wal
     names = [f"{flow.name} n = {n}, h/dx = {h_dx:g}, {remedy}, {rule or 'periodic'}"
              for flow, n, h_dx, remedy, rule, _ in (plan[i] for i in todo)]
     with tqdm(total=len(plan), desc="verify", disable=not progress, leave=False) as bar:
-        bar.update(len(plan) - len(todo))
-        for j, row in executor.map(flow_run, tasks, names, echo=bar.write if progress else echo):
+        def finished(j, row):
             done[keys[todo[j]]] = row
             with log.open("a") as f:
                 f.write(dumps(row, indent=None) + "\n")
             bar.update(1)
+
+        bar.update(len(plan) - len(todo))
+        executor.run(flow_run, tasks, finished, names, echo=bar.write if progress else echo)
     rows = [{**done[key], "path": step[5]} for key, step in zip(keys, plan)]
     fits = orders(rows)
     write_csv(out / "rows.csv", rows)

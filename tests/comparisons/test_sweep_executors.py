@@ -187,6 +187,38 @@ def test_a_sweep_whose_worker_is_killed_resumes(tmp_path, grid, one_thread, kind
     np.testing.assert_equal(_measures(whole["rows"]), _measures(resumed["rows"]))
 
 
+def test_a_stopped_sweep_on_processes_stops_its_runs_with_their_checkpoints(tmp_path, grid):
+    """SIGTERM (or Ctrl-C) to `spamcv compare --executor processes` while its run goes on: the main process stops
+    the worker's run, which writes its state and checkpoint (status interrupted), and exits 130 with the run in
+    OUT.failed; run again, the comparison resumes that run from its checkpoint."""
+    import subprocess
+    import sys
+
+    from spam.core.result import read_result
+    from tests.conftest import ROOT
+
+    out = tmp_path / "out"
+    rb.write_cache(grid, out / "cache")
+    argv = [sys.executable, "-m", "comparisons.cli", "compare", "rayleigh-benard", "--quick", "--N", "1250",
+            "--t-end", "100", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", "processes",
+            "--workers", "1", "--overwrite", "--out", str(out)]
+    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
+    proc = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    deadline = time.time() + 120
+    while not list(tmp_path.glob(".out.partial-*/runs/*/result.json")):
+        assert proc.poll() is None and time.time() < deadline, proc.stdout.read() if proc.poll() is not None else ""
+        time.sleep(0.05)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    said = proc.communicate(timeout=120)[0]
+    assert proc.returncode == 130, said
+    (run,) = (tmp_path / "out.failed" / "runs").iterdir()
+    assert read_result(run)["status"] == "interrupted" and (run / "checkpoint.npz").is_file(), said
+    again = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, timeout=300, env=env)
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert "resuming the stopped run" in again.stdout and "finished 1 of 1: " in again.stdout
+
+
 def _no_pool_after_the_first(real):
     """`_on_processes` that may start one pool only."""
     started = []
@@ -201,12 +233,13 @@ def _no_pool_after_the_first(real):
 def test_runs_of_one_folder_run_once(tmp_path):
     """Two entries of a sweep with the same key (the same run folder) run once on a parallel executor and both
     get its result; the serial executor runs each entry (the second then comes from the store)."""
-    calls = []
-    parallel = Executor("processes", 2, 1)
-    got = dict(parallel.map(_twice, [(1,), (1,), (2,)], keys=["a", "a", "b"], echo=calls.append))
+    calls, got, serial = [], {}, {}
+    Executor("processes", 2, 1).run(_twice, [(1,), (1,), (2,)], got.__setitem__, keys=["a", "a", "b"],
+                                    echo=calls.append)
     assert got == {0: 2, 1: 2, 2: 4}
     assert sum(line.startswith("finished ") for line in calls) == 3
-    assert dict(Executor().map(_twice, [(1,), (1,)], echo=calls.append)) == {0: 2, 1: 2}
+    Executor().run(_twice, [(1,), (1,)], serial.__setitem__, keys=["a", "a"], echo=calls.append)
+    assert serial == {0: 2, 1: 2}
 
 
 def _twice(x, echo=print):
@@ -235,11 +268,19 @@ def test_option_errors(tmp_path, capsys, argv, message):
 
 
 def test_option_errors_of_other_commands(tmp_path, capsys):
-    """verify takes the executor options; compare tension does not (one line each, exit code 2)."""
+    """verify and compare tension check the executor options the same way (one line each, exit code 2, before any
+    run); `spamcv run`, one run and no sweep, has no --executor."""
     assert main(["verify", "--quick", "--workers", "2", "--out", str(tmp_path / "v")]) == 2
     assert "option --workers = 2 applies to --executor processes or dask" in capsys.readouterr().err
-    assert main(["compare", "tension", "--quick", "--executor", "processes", "--out", str(tmp_path / "t")]) == 2
-    assert "option --executor does not apply to tension" in capsys.readouterr().err
+    assert main(["compare", "tension", "--quick", "--scheduler", "tcp://127.0.0.1:8786", "--out",
+                 str(tmp_path / "t")]) == 2
+    assert "option --scheduler = 'tcp://127.0.0.1:8786' applies to --executor dask only" in capsys.readouterr().err
+    assert main(["compare", "penetration", "--executor", "dask", "--rescore", "--out", str(tmp_path / "p")]) == 2
+    assert "--rescore runs none" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        main(["run", "book-5.9-periodic-shear-flow", "--executor", "processes", "--out", str(tmp_path / "r")])
+    assert stop.value.code == 2 and "unrecognized arguments: --executor processes" in capsys.readouterr().err
+    assert not any((tmp_path / name).exists() for name in "vtpr")
 
 
 def test_workers_times_threads_at_most_the_cores(monkeypatch):
