@@ -312,7 +312,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
               spam_set) for _, method, size, h in plan]
     names = [f"{method} {'element' if method == 'fe' else 'dx'} {size:g}" + ("" if method == "fe" else f", h/dx {h:g}")
              for _, method, size, h in plan]
-    executor.run(solid_run, tasks, record, names, echo=echo)
+    executor.run(solid_run, tasks, record, names, [tag for tag, *_ in plan], echo)  # one tag, one run
     if threshold and problem == "penetration":
         report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, store, echo)
         write_json(out / "comparison.json", report)

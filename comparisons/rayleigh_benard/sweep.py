@@ -303,6 +303,7 @@ def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Pa
     folders = [store.place(case.scene(options), start) for case in cases]
     tasks = [(case, grid, options, (store.folder, store.earlier), start, progress and executor.serial)
              for case in cases]
+
     def done(i, run):
         run["row"]["predicted_seconds"] = cost[i]
         table.add(cases[i], run, folders[i], i)
