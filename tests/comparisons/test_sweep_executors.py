@@ -200,7 +200,7 @@ def test_a_stopped_sweep_on_processes_stops_its_runs_with_their_checkpoints(tmp_
     out = tmp_path / "out"
     rb.write_cache(grid, out / "cache")
     argv = [sys.executable, "-m", "comparisons.cli", "compare", "rayleigh-benard", "--quick", "--N", "1250",
-            "--t-end", "100", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", "processes",
+            "--t-end", "60", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", "processes",
             "--workers", "1", "--overwrite", "--out", str(out)]
     env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
     proc = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
