@@ -268,16 +268,18 @@ def _predicted_costs(cases: list[Case], options: Options, store: RunStore, start
 def sweep_run(case: Case, grid: GridReference, options: Options, stores: tuple, start: str, progress: bool,
               echo=print) -> dict:
     """One run of a sweep through the run store `stores` (its folder and the earlier ones): its row and KE
-    history (book units), or those of a blow-up; what a worker of an executor runs (comparisons/executors.py)."""
+    history (book units), or those of a blow-up, and its folder as this process keys it; what a worker of an
+    executor runs (comparisons/executors.py)."""
     from spam.core.result import SimulationError
 
     store = RunStore(*stores, echo=echo)
+    folder = store.place(case.scene(options), start)
     try:
         run = run_spam(case, grid, options, store, progress=progress)
     except SimulationError as exc:  # a blown-up run is a row that says so; the sweep goes on
         echo(f"{case}: {exc}")
-        run = blown_up(case, grid, options, store.place(case.scene(options), start), str(exc))
-    return {k: run[k] for k in ("row", "t_book", "ke_book")}
+        run = blown_up(case, grid, options, folder, str(exc))
+    return {**{k: run[k] for k in ("row", "t_book", "ke_book")}, "folder": folder}
 
 
 def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Path("runs/compare-rayleigh-benard"),
@@ -306,7 +308,7 @@ def compare(cases: list[Case], options: Options = Options(), grid_nx=100, out=Pa
 
     def done(i, run):
         run["row"]["predicted_seconds"] = cost[i]
-        table.add(cases[i], run, folders[i], i)
+        table.add(cases[i], run, run["folder"], i)
 
     try:
         executor.run(sweep_run, tasks, done, [str(c) for c in cases], folders, echo)
