@@ -34,7 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, grid_sensitivity, grid_variants, spam_sensitivity
+from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, grid_relaxation, grid_sensitivity, grid_variants, \
+    spam_sensitivity
 
 
 def transport_rate(scene, y: np.ndarray, effect: str) -> float:
@@ -125,8 +126,12 @@ def main(argv=None) -> int:
                    help="instead: where SPAM's roll centres settle when one setting of its scheme changes (N = 2450, "
                         f"h/dx = 2.523, recommended+shifting, t = 900; all variants, or those named: "
                         f"{', '.join(SPAM_VARIANTS)})")
+    p.add_argument("--grid-relaxation", action="store_true",
+                   help="instead: how fast the grid's roll centres return after they are moved 1.9 towards the walls")
     args = p.parse_args(argv)
-    if args.grid_sensitivity is not None or args.spam_sensitivity is not None:
+    if args.grid_relaxation:
+        grid_relaxation()
+    elif args.grid_sensitivity is not None or args.spam_sensitivity is not None:
         study, names = (grid_sensitivity, args.grid_sensitivity) if args.grid_sensitivity is not None else \
             (spam_sensitivity, args.spam_sensitivity)
         try:

@@ -7,7 +7,7 @@ live with the book's figures, in comparisons/figures/rayleigh_benard.py.
 """
 
 from comparisons.rayleigh_benard.measures import compare_fields, from_grid, roll_centres, roll_shift, \
-    sampling_floor, spam_on_grid, window_measures
+    sampling_floor, spam_on_grid, warped_flow, window_measures
 from comparisons.rayleigh_benard.reference import GridReference, grid_reference, write_cache
 from comparisons.rayleigh_benard.report import COLUMNS, fits, work_precision
 from comparisons.rayleigh_benard.scaling import H0, M0, SIDES, box_height, joint_h, rb_n, spam_scene
@@ -15,7 +15,8 @@ from comparisons.rayleigh_benard.sweep import SWEEPS, Case, Options, cases_of, c
     predicted_seconds, rescore, run_spam, runs_of
 
 __all__ = ["compare_fields", "from_grid", "roll_centres", "roll_shift", "sampling_floor", "spam_on_grid",
-           "window_measures", "GridReference", "grid_reference", "write_cache", "COLUMNS", "fits", "work_precision",
+           "warped_flow", "window_measures", "GridReference", "grid_reference", "write_cache", "COLUMNS", "fits",
+           "work_precision",
            "H0", "M0", "SIDES", "box_height", "joint_h", "rb_n",
            "spam_scene", "SWEEPS", "Case", "Options", "cases_of", "compare", "finished_runs", "predicted_seconds",
            "rescore", "run_spam", "runs_of"]

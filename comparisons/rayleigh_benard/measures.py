@@ -113,21 +113,27 @@ def _centres(vy_spam, grid: GridReference):
     return roll_centres(vy_spam[mid], gx[mid]), roll_centres(grid.fields()[1][mid], gx[mid])
 
 
-def aligned_velocity_l2(vx_spam, vy_spam, grid: GridReference) -> float:
-    """The velocity L2 error against the grid's flow with its rolls moved onto SPAM's centres: x is mapped
-    piecewise linearly (walls fixed, each grid roll centre onto SPAM's) and the grid's stream function carried
-    along, psi(x, y) = psi_g(x_g(x), y), so v_x is unchanged and v_y scales by dx_g/dx. What is left is the error
-    that the rolls' position does not explain; NaN when the numbers of rolls differ."""
-    ours, theirs = _centres(vy_spam, grid)
-    if ours.size != theirs.size:
-        return float("nan")
+def warped_flow(grid: GridReference, centres) -> list[np.ndarray]:
+    """The grid's (vx, vy, T) at its nodes with its roll centres moved onto `centres` (the mid-height row's): x is
+    mapped piecewise linearly (walls fixed, each grid roll centre onto its new place) and the grid's stream function
+    and temperature carried along, psi(x, y) = psi_g(x_g(x), y), so v_x is unchanged and v_y scales by dx_g/dx."""
     gx, gy = grid.nodes()
-    knots, knots_grid = ([gx[0, 0], *b, gx[0, -1]] for b in (ours, theirs))
+    knots, knots_grid = ([gx[0, 0], *b, gx[0, -1]] for b in (centres, _centres(grid.fields()[1], grid)[1]))
     x_grid = np.interp(gx, knots, knots_grid)
     piece = np.clip(np.searchsorted(knots, gx, side="right") - 1, 0, len(knots) - 2)
     stretch = (np.diff(knots_grid) / np.diff(knots))[piece]  # dx_g/dx on each piece
     f = grid.on_grid(np.column_stack([x_grid.ravel(), gy.ravel()]))
-    wx, wy = f["velocity_x"].reshape(gx.shape), f["velocity_y"].reshape(gx.shape) * stretch
+    return [f["velocity_x"].reshape(gx.shape), f["velocity_y"].reshape(gx.shape) * stretch,
+            f["temperature"].reshape(gx.shape)]
+
+
+def aligned_velocity_l2(vx_spam, vy_spam, grid: GridReference) -> float:
+    """The velocity L2 error against the grid's flow with its rolls moved onto SPAM's centres (`warped_flow`): what
+    is left is the error that the rolls' position does not explain; NaN when the numbers of rolls differ."""
+    ours, theirs = _centres(vy_spam, grid)
+    if ours.size != theirs.size:
+        return float("nan")
+    wx, wy, _ = warped_flow(grid, ours)
     vx, vy, _ = grid.fields()
     return float(np.sqrt(np.sum((vx_spam - wx) ** 2 + (vy_spam - wy) ** 2) / np.sum(vx ** 2 + vy ** 2)))
 

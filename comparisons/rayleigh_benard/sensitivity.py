@@ -3,6 +3,7 @@ physical parameter changes, and SPAM's when one setting of its particle scheme c
 1-2 book lengths nearer the side walls than the grid's; these studies say which term can move them that far.
 
     python -m comparisons.diagnose --grid-sensitivity [VARIANT ...]
+    python -m comparisons.diagnose --grid-relaxation
     python -m comparisons.diagnose --spam-sensitivity [VARIANT ...]
 """
 
@@ -55,6 +56,36 @@ def grid_sensitivity(nx=100, names=None, cache=Path("runs/grid-cache"), echo=pri
                      "centre_to_wall": to_wall, "centre_move": to_wall - rows[0]["centre_to_wall"] if rows else 0.0,
                      "nusselt_bottom": grid.final["nusselt_bottom"], "nusselt_top": grid.final["nusselt_top"],
                      "wall_seconds": grid.wall_seconds})
+    echo(markdown_table(rows))
+    return rows
+
+
+def grid_relaxation(shift=1.9, t_end=900.0, every=150.0, nx=100, cache=Path("runs/grid-cache"),
+                    echo=print) -> list[dict]:
+    """The grid started from its own steady state with its roll centres moved `shift` book lengths towards the side
+    walls (`warped_flow`; 1.9 is the offset SPAM holds at N = 2450): where they are every `every` time units. If
+    they return fast, SPAM's offset is held by a force of its scheme, not left over from its start."""
+    from comparisons.rayleigh_benard import grid_reference, roll_centres, warped_flow
+    from comparisons.rayleigh_benard.scaling import SCENES
+    from comparisons.report import markdown_table
+    from comparisons.solvers import load_scene
+    from continuum.fd import solver
+
+    grid = grid_reference("rigid", nx, cache=cache, progress=False)
+    x, y = grid.nodes()
+    mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+    left, right = roll_centres(grid.fields()[1][mid], x[mid])
+    vx, vy, e = warped_flow(grid, [left - shift, right + shift])
+    state = grid.model.pack(grid.model.split(grid.state)[0], vx, vy, e)
+    scene = load_scene(SCENES / "book-5.10-grid-rigid.toml", {"resolution.nx": nx, "resolution.ny": nx // 2,
+                                                             "time.t_end": every, "time.stop_at_steady": False})
+    rows = [{"time": 0.0, "centre_to_wall": centre_to_wall(vy[mid], x[mid])}]
+    for k in range(int(round(t_end / every))):
+        state = solver.run(scene, out_dir=None, progress=False, state=state).state
+        vy = grid.model.split(state)[2]
+        rows.append({"time": (k + 1) * every, "centre_to_wall": centre_to_wall(vy[mid], x[mid])})
+    for row in rows:
+        row["offset"] = row["centre_to_wall"] - centre_to_wall(grid.fields()[1][mid], x[mid])
     echo(markdown_table(rows))
     return rows
 

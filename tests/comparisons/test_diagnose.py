@@ -93,3 +93,14 @@ def test_a_spam_variant_changes_its_keys_and_nothing_else():
     assert case.scene(options).effects.particle_shifting.coefficient == 0.1
     assert variant.scene(options).replace({"effects.particle_shifting.coefficient": 0.1}).values.raw() == \
         case.scene(options).values.raw()
+
+
+def test_the_grids_roll_centres_return_fast_when_moved(tmp_path):
+    """`diagnose --grid-relaxation` on the 50 x 25 grid: its roll centres, moved 1.9 book lengths towards the side
+    walls, are back within 0.5 of their steady place after 150 time units (100 x 50: 0.08, README), far faster than
+    the diffusion time H^2 / nu = 10^4. So the offset SPAM keeps for thousands of time units is held by its scheme."""
+    from comparisons.rayleigh_benard.sensitivity import grid_relaxation
+
+    rows = grid_relaxation(t_end=150.0, nx=50, cache=tmp_path, echo=lambda *_: None)
+    assert rows[0]["offset"] == pytest.approx(-1.9, abs=0.2)  # measured -1.76: zeros interpolated between nodes 2 apart
+    assert abs(rows[1]["offset"]) < 0.5

@@ -103,12 +103,11 @@ def test_roll_shift_measures_where_the_roll_centres_lie(grid):
     gx, gy = grid.nodes()
     centre = rb.roll_centres(vy[gy.shape[0] // 2], gx[0])
     assert centre == pytest.approx([24.65, 75.35], abs=0.01)
-    knots, knots_grid = [0.0, centre[0] - 1.0, centre[1] + 1.0, 100.0], [0.0, *centre, 100.0]
-    piece = np.clip(np.searchsorted(knots, gx, side="right") - 1, 0, 2)
-    f = grid.on_grid(np.column_stack([np.interp(gx, knots, knots_grid).ravel(), gy.ravel()]))
-    warped = [f["velocity_x"].reshape(gx.shape),
-              f["velocity_y"].reshape(gx.shape) * (np.diff(knots_grid) / np.diff(knots))[piece], T]
-    errors = rb.compare_fields(warped, grid)
+    warped = rb.warped_flow(grid, [centre[0] - 1.0, centre[1] + 1.0])
+    # found again to the linear interpolation of the zeros between nodes 1 apart (0.036)
+    assert rb.roll_centres(warped[1][gy.shape[0] // 2], gx[0]) == pytest.approx([centre[0] - 1, centre[1] + 1],
+                                                                                 abs=0.05)
+    errors = rb.compare_fields([*warped[:2], T], grid)
     assert errors["roll_shift"] == pytest.approx(1.0, abs=0.05)
     assert errors["velocity_l2"] == pytest.approx(0.034, abs=0.002)
     assert errors["velocity_l2_aligned"] < 0.002
