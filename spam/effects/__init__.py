@@ -22,12 +22,13 @@ from spam.effects.pressure import Pressure
 from spam.effects.solids import Elasticity, Jaumann, Plasticity, TensileFailure
 from spam.effects.torque_correction import TorqueCorrection
 from spam.effects.viscosity import Viscosity
+from spam.effects.walls import Walls
 from spam.effects.xsph import XSPH
 
 EFFECTS: dict[str, type[Effect]] = {e.name: e for e in (
     Pressure, TensileFailure, ArtificialViscosity, Viscosity, Elasticity, Jaumann, Plasticity, HeatConduction,
     ArtificialStress, CoreRepulsion, Gravity, BodyForceWindowsEffect, Damping, TorqueCorrection, SurfaceTension,
-    Curvature, DensityDiffusion, XSPH, ParticleShifting, InflowOutflow)}
+    Curvature, DensityDiffusion, XSPH, ParticleShifting, InflowOutflow, Walls)}
 
 __all__ = ["EFFECTS", "STAGES", "BodyTerms", "Effect", "Evaluation", "Setup", "active_effects", "check_effects",
            "effect_schemas", "windows_of"]
