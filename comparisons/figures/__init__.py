@@ -21,6 +21,8 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig5.9": ("comparisons.figures.particles:figure_5_9", "shear stress and energy of the sheared Lucy fluid (book 5.9)"),
     "fig7.2": ("comparisons.figures.relaxation:figure_7_2",
                "embedded-atom column relaxed under gravity against the force-balance profile (book 7.6)"),
+    "fig7.3": ("comparisons.figures.falling_water:figure_7_3",
+               "falling water: embedded-atom columns collapsing at three sizes, their P > 0 parts (book 7.7, Fig. 7.4)"),
     "fig7.6": ("comparisons.figures.expansion:figure_7_6", "free expansion of a Lucy-fluid block, plain SPAM and XSPH (book 7.8, 8.4)"),
     "fig7.9": ("comparisons.figures.shockwave:figure_7_9",
                "stationary Lucy-fluid shockwave: temperatures, stresses, heat flux, conservation (book 7.9)"),
