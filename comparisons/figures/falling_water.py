@@ -27,6 +27,7 @@ from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry
 from comparisons.solvers import load_scene
 from spam import solver
+from spam.core.jsonio import dumps
 from spam.core.paths import REFERENCE, SCENES
 
 SCENE = "book-7.7-falling-water.toml"
@@ -76,7 +77,11 @@ def collapse(H: int, c_surface: float, out: Path) -> dict:
     """Equilibrate and release the column of size H with surface coefficient c: its shapes after the release and
     the conservation account of the collapse."""
     scene = load_scene(SCENES / SCENE, column(H, c_surface))
-    r = solver.run(scene, out_dir=out / f"column-H{H}-c{c_surface:g}", progress=False)
+    folder = out / f"column-H{H}-c{c_surface:g}"
+    if _finished(folder, scene):  # measured again from its snapshots (a finished run of this scene in `out`)
+        r = solver.stored(scene, folder)
+    else:
+        r = solver.run(scene, out_dir=folder, progress=False)
     release, s = RELEASE * H, r.series
     shapes = {}
     for k, snap in enumerate(r.snapshots):
@@ -106,14 +111,37 @@ def collapse(H: int, c_surface: float, out: Path) -> dict:
             "heights": np.array([shapes[k]["height"] for k in sorted(shapes)])}
 
 
+def _finished(folder: Path, scene) -> bool:
+    """A finished run of exactly this scene (path and overrides) in `folder`."""
+    if not (folder / "result.json").is_file():
+        return False
+    saved = json.loads((folder / "result.json").read_text())
+    return saved["status"] == "finished" and saved["provenance"]["scene"] == json.loads(dumps(scene.provenance()))
+
+
+def release_speed(rho: float) -> float:
+    """Speed of a free surface released from rest at density rho, the planar rarefaction to P = 0 at rho = 1:
+    int_1^rho c/rho' drho' with c/rho = sqrt(3 - 2/rho) for P = rho^2 (rho - 1) [book 7.7]."""
+    r = np.linspace(1.0, rho, 2001)
+    return float(np.trapezoid(np.sqrt(3.0 - 2.0 / r), r))
+
+
+def front_speed(c: dict, start: float = 0.125, end: float = 0.5) -> float:
+    """Mean front speed dx_front/dt over start < t/H < end after the release (book units: x/H over t/H)."""
+    sh = c["shapes"]
+    return (sh[end]["front"] - sh[start]["front"]) / (end - start)
+
+
+#: what is compared between sizes, and at which t/H: the shapes at both snapshot times, the tensile region at the
+#: book's Fig. 7.4 time (the bottom row of Fig. 7.3, t/H = 1/2)
+COMPARED = {"front": SCALED_TIMES, "height": SCALED_TIMES, "tensile_fraction": (0.5,), "tensile_height": (0.5,)}
+
+
 def similarity(runs: list[dict]) -> dict:
-    """Largest differences of the scaled shapes from the largest column's, at t/H = 1/4 and 1/2."""
+    """Largest differences of the scaled shapes from the largest column's (COMPARED)."""
     big = max(runs, key=lambda c: c["H"])
-    out = {}
-    for key in ("front", "height", "tensile_fraction", "tensile_height"):
-        out[key] = max(abs(c["shapes"][tau][key] - big["shapes"][tau][key]) for c in runs if c is not big
-                       for tau in SCALED_TIMES) if len(runs) > 1 else 0.0
-    return out
+    return {key: max((abs(c["shapes"][tau][key] - big["shapes"][tau][key]) for c in runs if c is not big
+                      for tau in times), default=0.0) for key, times in COMPARED.items()}
 
 
 def figure_7_3(out: Path, quick: bool) -> list[dict]:
@@ -138,10 +166,15 @@ def figure_7_3(out: Path, quick: bool) -> list[dict]:
                                       c["rho_floor"], "book 7.7: twice the stress-free density at the base"))
             for tau in SCALED_TIMES:
                 sh = c["shapes"][tau]
-                entries.append(book_entry(f"x_front/H at t/H = {tau:g}, H = {c['H']}, c = {c['c']:g}",
-                                          float("nan"), sh["front"], "not printed in the book"))
-                entries.append(book_entry(f"interior tensile fraction at t/H = {tau:g}, H = {c['H']}, c = {c['c']:g}",
-                                          float("nan"), sh["tensile_fraction"], "a central P < 0 void (Fig. 7.4)"))
+                for key, what in (("front", "x_front/H"), ("height", "y_top/H"),
+                                  ("tensile_fraction", "interior tensile fraction"),
+                                  ("tensile_height", "tensile region's mean y/H")):
+                    entries.append(book_entry(f"{what} at t/H = {tau:g}, H = {c['H']}, c = {c['c']:g}",
+                                              float("nan"), sh[key], "not printed in the book"))
+            entries.append(book_entry(f"front speed over t/H = 1/8-1/2, H = {c['H']}, c = {c['c']:g}",
+                                      BOOK["derived"]["ritter_front_speed"], front_speed(c),
+                                      f"the Ritter dam-break speed 2 sqrt(gH) bounds it above, the floor's release "
+                                      f"speed {release_speed(c['rho_floor']):.3f} below"))
         for key, d in similarity(cols).items():
             entries.append(book_entry(f"largest difference of {key} from the largest column's, c = {cols[0]['c']:g}",
                                       0.0, d, "the three sizes 'correspond very nicely' (book 7.7)"))
