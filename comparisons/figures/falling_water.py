@@ -9,9 +9,10 @@ i.e. t/H = 0, 1/4, 1/2) and draws the positive-pressure part of each (Fig. 7.4):
 centre of every collapsing column, of a well-defined shape even at 640 particles.
 
 We measure the shapes in units of H at t/H = 1/4 and 1/2 after the release: the front x_front/H (the outermost
-particles, mean of both sides), the height y_top/H of the column's middle (|x| < H/10), and the tensile region: the
-fraction of the interior particles (away from free surfaces: h |sum_j V_j grad w_ij| < 0.25) with P < 0 and their
-mean height. We compare them between sizes, for both readings of the book's surface coefficient, "Phi_surface
+particles, mean of both sides), the height y_top/H of the column's middle (|x| < H/10), both also as the motion
+since the release (the front's shift, the middle's drop: without the free surfaces' static offsets, a fixed
+length of order h), and the tensile region: the fraction of the interior particles (away from free surfaces:
+h |sum_j V_j grad w_ij| < 0.25) with P < 0, their mean height and mean |x|. We compare them between sizes, for both readings of the book's surface coefficient, "Phi_surface
 proportional to sum (grad rho)^2 with the proportionality constant equal to 0.1": c = 0.2 in our
 Phi = c sum |grad rho|^2 / 2 (the book's constant multiplies the sum), and c = 0.1 (it is our c).
 """
@@ -89,6 +90,9 @@ def collapse(H: int, c_surface: float, out: Path) -> dict:
         if tau > -1e-9:
             shapes[round(tau * SNAPSHOTS_PER_H) / SNAPSHOTS_PER_H] = shape(r.rates, r.snapshot_arrays(k)["y"],
                                                                          snap["time"], H)
+    for sh in shapes.values():  # the motion since the release, without the surfaces' static offsets of order h
+        sh["front_shift"] = sh["front"] - shapes[0.0]["front"]
+        sh["height_drop"] = shapes[0.0]["height"] - sh["height"]
     t = np.asarray(s["time"])
     after = t >= release - 1e-9
     i0 = int(np.flatnonzero(after)[0])
@@ -134,7 +138,8 @@ def front_speed(c: dict, start: float = 0.125, end: float = 0.5) -> float:
 
 #: what is compared between sizes, and at which t/H: the shapes at both snapshot times, the tensile region at the
 #: book's Fig. 7.4 time (the bottom row of Fig. 7.3, t/H = 1/2)
-COMPARED = {"front": SCALED_TIMES, "height": SCALED_TIMES, "tensile_fraction": (0.5,), "tensile_height": (0.5,)}
+COMPARED = {"front": SCALED_TIMES, "height": SCALED_TIMES, "front_shift": SCALED_TIMES, "height_drop": SCALED_TIMES,
+            "tensile_fraction": (0.5,), "tensile_height": (0.5,), "tensile_width": (0.5,)}
 
 
 def similarity(runs: list[dict]) -> dict:
@@ -156,6 +161,7 @@ def figure_7_3(out: Path, quick: bool) -> list[dict]:
             for tau, sh in sorted(c["shapes"].items()):
                 rows.append({"reading": reading, "c": c["c"], "H": c["H"], "N": c["N"], "t_over_H": tau,
                              "front_over_H": sh["front"], "height_over_H": sh["height"],
+                             "front_shift_over_H": sh["front_shift"], "height_drop_over_H": sh["height_drop"],
                              "tensile_fraction": sh["tensile_fraction"], "tensile_height_over_H":
                              sh["tensile_height"], "tensile_width_over_H": sh["tensile_width"]})
             entries.append(book_entry(f"relative energy error of the collapse, H = {c['H']}, c = {c['c']:g}", 0.0,
@@ -167,17 +173,22 @@ def figure_7_3(out: Path, quick: bool) -> list[dict]:
             for tau in SCALED_TIMES:
                 sh = c["shapes"][tau]
                 for key, what in (("front", "x_front/H"), ("height", "y_top/H"),
+                                  ("front_shift", "front's shift since the release over H"),
+                                  ("height_drop", "middle's drop since the release over H"),
                                   ("tensile_fraction", "interior tensile fraction"),
-                                  ("tensile_height", "tensile region's mean y/H")):
+                                  ("tensile_height", "tensile region's mean y/H"),
+                                  ("tensile_width", "tensile region's mean |x|/H")):
                     entries.append(book_entry(f"{what} at t/H = {tau:g}, H = {c['H']}, c = {c['c']:g}",
                                               float("nan"), sh[key], "not printed in the book"))
             entries.append(book_entry(f"front speed over t/H = 1/8-1/2, H = {c['H']}, c = {c['c']:g}",
                                       BOOK["derived"]["ritter_front_speed"], front_speed(c),
                                       f"the Ritter dam-break speed 2 sqrt(gH) bounds it above, the floor's release "
                                       f"speed {release_speed(c['rho_floor']):.3f} below"))
-        for key, d in similarity(cols).items():
-            entries.append(book_entry(f"largest difference of {key} from the largest column's, c = {cols[0]['c']:g}",
-                                      0.0, d, "the three sizes 'correspond very nicely' (book 7.7)"))
+        for small in cols[:-1]:
+            for key, d in similarity([small, cols[-1]]).items():
+                entries.append(book_entry(f"largest difference of {key}, H = {small['H']} from H = {cols[-1]['H']}, "
+                                          f"c = {cols[0]['c']:g}", 0.0, d,
+                                          "the three sizes 'correspond very nicely' (book 7.7)"))
     save_rows(out, rows)
     return entries
 
