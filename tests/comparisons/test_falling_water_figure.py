@@ -72,6 +72,48 @@ def test_quick_the_front_runs_between_the_release_and_ritter_speeds(quick, c):
 @pytest.mark.parametrize("c", READINGS.values())
 def test_quick_a_tensile_void_opens_in_the_upper_centre(quick, c):
     """Fig. 7.4 (t/H = 1/2): a tensile (P < 0) region inside the collapsing column, away from its free surfaces
-    (19 % of the interior particles, their mean height 0.60 H, at H = 20)."""
+    (19 % of the interior particles at H = 20), in the centre: mean height 0.60 H, mean |x| 0.13 H (at t/H = 1/4
+    the few tensile particles lie near the sides, |x| 0.65 H, behind the release waves)."""
     assert ours(quick, f"interior tensile fraction at t/H = 0.5, H = 20, c = {c:g}") > 0.1
     assert 0.4 < ours(quick, f"tensile region's mean y/H at t/H = 0.5, H = 20, c = {c:g}") < 0.8
+    assert ours(quick, f"tensile region's mean |x|/H at t/H = 0.5, H = 20, c = {c:g}") < 0.25
+
+
+#: SPAM smears every free surface over the smoothing length h = 3, so a shape measured in units of H can differ
+#: between sizes by about h/H of the smaller column: within one smoothing length of the largest column's
+H_SMOOTHING = 3.0
+LENGTHS = ("front", "height", "front_shift", "height_drop", "tensile_height", "tensile_width")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("c", READINGS.values())
+@pytest.mark.parametrize("H", (20, 40))
+def test_full_the_shapes_are_self_similar_within_a_smoothing_length(full, c, H):
+    """The book's three columns "correspond very nicely" at t/H = 1/4 and 1/2: each scaled length of the H = 20 and
+    40 columns (front, middle height, their motion since the release, the tensile region's mean height and |x| at
+    t/H = 1/2) lies within h/H of the H = 80 column's, and the tensile fraction within 0.1."""
+    for key in LENGTHS:
+        d = ours(full, f"largest difference of {key}, H = {H} from H = 80, c = {c:g}")
+        assert d < H_SMOOTHING / H, key
+    assert ours(full, f"largest difference of tensile_fraction, H = {H} from H = 80, c = {c:g}") < 0.1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("c", READINGS.values())
+def test_full_the_motion_converges_with_size(full, c):
+    """The front's shift and the middle's drop since the release approach the largest column's as H grows."""
+    for key in ("front_shift", "height_drop"):
+        assert ours(full, f"largest difference of {key}, H = 40 from H = 80, c = {c:g}") < \
+            ours(full, f"largest difference of {key}, H = 20 from H = 80, c = {c:g}")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("c", READINGS.values())
+@pytest.mark.parametrize("H", (20, 40, 80))
+def test_full_every_size_conserves_and_runs_between_the_speed_bounds(full, c, H):
+    assert ours(full, f"relative energy error of the collapse, H = {H}, c = {c:g}") < 1e-4
+    assert ours(full, f"momentum balance error (walls and gravity), H = {H}, c = {c:g}") < 1e-12
+    speed = ours(full, f"front speed over t/H = 1/8-1/2, H = {H}, c = {c:g}")
+    rho = ours(full, f"floor density at the release, H = {H}, c = {c:g}")
+    assert release_speed(rho) < speed < BOOK["derived"]["ritter_front_speed"]
+    assert ours(full, f"interior tensile fraction at t/H = 0.5, H = {H}, c = {c:g}") > 0.1
