@@ -62,7 +62,8 @@ def test_quick_the_equilibrated_column_is_twice_as_dense_at_the_floor(quick, c):
 def test_quick_the_front_runs_between_the_release_and_ritter_speeds(quick, c):
     """A dam break's front cannot outrun the shallow-water (Ritter) speed 2 sqrt(g H) = sqrt(10) for g H = 5/2;
     and the fluid at the floor, released from rest at rho_floor, at once reaches the planar rarefaction's
-    free-surface speed int_1^rho_floor c/rho drho (1.26 at rho = 1.95), to which the head of the column only adds.
+    free-surface speed int_1^rho_floor c/rho drho (1.19 at rho = 1.95, 1.27 at 2), to which the head of the column
+    only adds.
     The mean speed over t/H = 1/8-1/2 (1.58 and 1.67 at H = 20) must lie between the two."""
     speed = ours(quick, f"front speed over t/H = 1/8-1/2, H = 20, c = {c:g}")
     rho = ours(quick, f"floor density at the release, H = 20, c = {c:g}")
