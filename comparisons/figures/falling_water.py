@@ -12,9 +12,10 @@ We measure the shapes in units of H at t/H = 1/4 and 1/2 after the release: the 
 particles, mean of both sides), the height y_top/H of the column's middle (|x| < H/10), both also as the motion
 since the release (the front's shift, the middle's drop: without the free surfaces' static offsets, a fixed
 length of order h), and the tensile region: the fraction of the interior particles (away from free surfaces:
-h |sum_j V_j grad w_ij| < 0.25) with P < 0, their mean height and mean |x|. We compare them between sizes, for both readings of the book's surface coefficient, "Phi_surface
-proportional to sum (grad rho)^2 with the proportionality constant equal to 0.1": c = 0.2 in our
-Phi = c sum |grad rho|^2 / 2 (the book's constant multiplies the sum), and c = 0.1 (it is our c).
+h |sum_j V_j grad w_ij| < 0.25) with P < 0, their mean height and mean |x|. We compare them between sizes, for
+both readings of the book's surface coefficient, "Phi_surface proportional to sum (grad rho)^2 with the
+proportionality constant equal to 0.1": c = 0.2 in our Phi = c sum |grad rho|^2 / 2 (the book's constant
+multiplies the sum), and c = 0.1 (it is our c).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from comparisons.figures.plot import plt, save
-from comparisons.report import book_entry
+from comparisons.report import book_entry, write_csv
 from comparisons.solvers import load_scene
 from spam import solver
 from spam.core.jsonio import dumps
@@ -96,8 +97,7 @@ def collapse(H: int, c_surface: float, out: Path) -> dict:
     t = np.asarray(s["time"])
     after = t >= release - 1e-9
     i0 = int(np.flatnonzero(after)[0])
-    M = float(s["mass"][i0])
-    g = -5.0 / (2.0 * H)
+    M, g = float(s["mass"][i0]), scene.effects.gravity.g[1]
     energy = np.asarray(s["total_energy"])[after]
     py = np.asarray(s["momentum_y"])[after] - s["momentum_y"][i0]
     px = np.asarray(s["momentum_x"])[after] - s["momentum_x"][i0]
@@ -106,13 +106,10 @@ def collapse(H: int, c_surface: float, out: Path) -> dict:
     gravity_impulse = M * g * (t[after] - t[i0])
     scale = abs(gravity_impulse[-1])
     return {"H": H, "c": c_surface, "N": r.model.n, "shapes": shapes, "wall_seconds": r.wall_seconds,
-            "kinetic_at_release": float(s["kinetic_energy"][i0]), "potential_at_release": float(
-                s["internal_energy"][i0] + s["gravitational_energy"][i0]),
+            "kinetic_at_release": float(s["kinetic_energy"][i0]) / r.model.n,
             "energy_error": float(np.abs(energy - energy[0]).max() / abs(energy[0])),
             "momentum_error": float(max(np.abs(py - gravity_impulse - jy).max(), np.abs(px - jx).max()) / scale),
-            "rho_floor": float(s["rho_max"][i0]), "released_wall_energy": float(s["released_wall_energy"][-1]),
-            "times": np.array(sorted(shapes)), "fronts": np.array([shapes[k]["front"] for k in sorted(shapes)]),
-            "heights": np.array([shapes[k]["height"] for k in sorted(shapes)])}
+            "rho_floor": float(s["rho_max"][i0]), "released_wall_energy": float(s["released_wall_energy"][-1])}
 
 
 def _finished(folder: Path, scene) -> bool:
@@ -169,7 +166,10 @@ def figure_7_3(out: Path, quick: bool) -> list[dict]:
             entries.append(book_entry(f"momentum balance error (walls and gravity), H = {c['H']}, c = {c['c']:g}",
                                       0.0, c["momentum_error"], "exact"))
             entries.append(book_entry(f"floor density at the release, H = {c['H']}, c = {c['c']:g}", 2.0,
-                                      c["rho_floor"], "book 7.7: twice the stress-free density at the base"))
+                                      c["rho_floor"], "the densest particle; book 7.7: twice the stress-free density "
+                                                      "at the base"))
+            entries.append(book_entry(f"kinetic energy per particle at the release, H = {c['H']}, c = {c['c']:g}",
+                                      0.0, c["kinetic_at_release"], "equilibrated: at rest"))
             for tau in SCALED_TIMES:
                 sh = c["shapes"][tau]
                 for key, what in (("front", "x_front/H"), ("height", "y_top/H"),
@@ -189,14 +189,8 @@ def figure_7_3(out: Path, quick: bool) -> list[dict]:
                 entries.append(book_entry(f"largest difference of {key}, H = {small['H']} from H = {cols[-1]['H']}, "
                                           f"c = {cols[0]['c']:g}", 0.0, d,
                                           "the three sizes 'correspond very nicely' (book 7.7)"))
-    save_rows(out, rows)
-    return entries
-
-
-def save_rows(out: Path, rows: list[dict]):
-    from comparisons.report import write_csv
-
     write_csv(out / "fig7.3-shapes.csv", rows)
+    return entries
 
 
 def _draw(cols: list[dict], reading: str, out: Path):

@@ -51,11 +51,13 @@ def test_quick_the_collapse_conserves_energy_and_balances_momentum(quick, c):
 
 
 @pytest.mark.parametrize("c", READINGS.values())
-def test_quick_the_equilibrated_column_is_twice_as_dense_at_the_floor(quick, c):
+def test_quick_the_equilibrated_column_is_at_rest_and_twice_as_dense_at_the_floor(quick, c):
     """The book's profile has rho = 2 at the floor; the wall's missing neighbours (no images there) and the
     surface potential leave the densest particle 1.4-2.5 % below it at H = 20 (4 % allowed)."""
     rho = ours(quick, f"floor density at the release, H = 20, c = {c:g}")
     assert abs(rho - BOOK["profile"]["rho_floor"]) < 0.04 * BOOK["profile"]["rho_floor"]
+    # at rest after ten traversal times of the drag: 3.5e-5 per particle against a released energy of order g H
+    assert ours(quick, f"kinetic energy per particle at the release, H = 20, c = {c:g}") < 1e-3
 
 
 @pytest.mark.parametrize("c", READINGS.values())
