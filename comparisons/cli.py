@@ -482,6 +482,7 @@ def _stability(sub) -> None:
 def main(argv=None) -> int:
     from spam.core.guards import set_memory_limit
     from spam.core.result import SimulationError
+    from spam.core.result.driver import sigterm_interrupts
     from spam.core.result.provenance import record_command
     from spam.core.scene import SceneError
 
@@ -489,7 +490,7 @@ def main(argv=None) -> int:
     record_command(argv)
     args = build_parser().parse_args(argv)
     set_memory_limit(getattr(args, "max_memory", None))
-    previous = signal.signal(signal.SIGTERM, _interrupt)
+    previous = signal.signal(signal.SIGTERM, sigterm_interrupts)
     try:
         return args.func(args)
     except OptionError as exc:
@@ -506,11 +507,6 @@ def main(argv=None) -> int:
         return 130
     finally:
         signal.signal(signal.SIGTERM, previous)
-
-
-def _interrupt(signum, frame):
-    """SIGTERM (a scheduler's or `kill`'s stop) taken like Ctrl-C: the time loop saves what it has."""
-    raise KeyboardInterrupt
 
 
 if __name__ == "__main__":

@@ -30,10 +30,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from spam.core.result.driver import sigterm_interrupts
 from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, grid_relaxation, grid_sensitivity, grid_variants, \
     spam_sensitivity
 
@@ -129,6 +132,16 @@ def main(argv=None) -> int:
     p.add_argument("--grid-relaxation", action="store_true",
                    help="instead: how fast the grid's roll centres return after they are moved 1.9 towards the walls")
     args = p.parse_args(argv)
+    signal.signal(signal.SIGTERM, sigterm_interrupts)  # a stopped study's runs keep their state and checkpoint
+    try:
+        return _study(p, args)
+    except KeyboardInterrupt:
+        print("python -m comparisons.diagnose: interrupted; the runs so far were written", file=sys.stderr)
+        return 130
+
+
+def _study(p, args) -> int:
+    """Run the study the options name (`p` the parser, for its one-line errors)."""
     if args.grid_relaxation:
         grid_relaxation()
     elif args.grid_sensitivity is not None or args.spam_sensitivity is not None:

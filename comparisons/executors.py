@@ -105,11 +105,10 @@ def _stop_on_sigterm():
     like Ctrl-C, as `spamcv` does: the main process sends it once, and the run writes its state and checkpoint."""
     import signal
 
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
+    from spam.core.result.driver import sigterm_interrupts
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, interrupt)
+    signal.signal(signal.SIGTERM, sigterm_interrupts)
 
 
 def _on_processes(ex: Executor, task, args):

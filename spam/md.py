@@ -160,6 +160,7 @@ class _MDModel:
     def __init__(self, rates):
         self.mass, self.boundaries, self.dim = rates.mass, rates.b, rates.D
         self.gravity = next((e.g for e in rates.effects if e.name == "gravity"), None)
+        self.effects = rates.effects  # the units whose accounts the diagnostics add (spam/diagnostics.py)
         self.n, self.h = rates.mass.size, rates.range
         self.frozen = rates.fixed
         self.n_mobile = self.n - self.frozen

@@ -154,3 +154,9 @@ def _observation(result, stepper, schedule, clock, step, good, problem):
         result.write()
         clock.flushed = now
     return good
+
+
+def sigterm_interrupts(signum, frame):
+    """The SIGTERM handler of every command: a scheduler's or `kill`'s stop taken like Ctrl-C, so the time loop
+    saves the state it reached, its series and its checkpoint."""
+    raise KeyboardInterrupt
