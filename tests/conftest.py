@@ -1,5 +1,5 @@
 """Shared test helpers: reference numbers from data/reference, scene loading with overrides, killing a run at its
-first checkpoint."""
+first checkpoint, a book figure's module fixtures."""
 
 import json
 import time
@@ -30,3 +30,18 @@ def kill_at_first_checkpoint(proc, folder: Path, pattern: str, seconds: float = 
         time.sleep(0.05)
     proc.kill()
     proc.wait(timeout=60)
+
+
+def figure_fixtures(name: str, check):
+    """The module fixtures `quick` and `full` of a figure test: `spamcv reproduce NAME` made in a temporary folder
+    in its quick and its full form, as {quantity: book entry}; `check(folder)` asserts the files it wrote."""
+    from comparisons import figures
+
+    def make(tmp_path_factory, quick: bool) -> dict:
+        out = tmp_path_factory.mktemp(name)
+        entries = {e["name"]: e for e in figures.make(name, out, quick=quick)}
+        check(out)
+        return entries
+
+    return (pytest.fixture(scope="module", name="quick")(lambda tmp_path_factory: make(tmp_path_factory, True)),
+            pytest.fixture(scope="module", name="full")(lambda tmp_path_factory: make(tmp_path_factory, False)))

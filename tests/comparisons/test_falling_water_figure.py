@@ -10,31 +10,21 @@ import json
 
 import pytest
 
-from comparisons import figures
 from comparisons.figures.falling_water import READINGS, release_speed
 from spam.core.paths import REFERENCE
+from tests.conftest import figure_fixtures
 
 BOOK = json.loads((REFERENCE / "book-7.7-falling-water.json").read_text())
 
 
-def _make(tmp_path_factory, quick):
-    out = tmp_path_factory.mktemp("fig7.3")
-    entries = {e["name"]: e for e in figures.make("fig7.3", out, quick=quick)}
+def _files(out):
     for c in READINGS.values():
         for name in ("fig7.3", "fig7.4"):
             assert (out / f"{name}-c{c:g}.png").stat().st_size > 10_000
     assert (out / "fig7.3-shapes.csv").exists()
-    return entries
 
 
-@pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    return _make(tmp_path_factory, quick=True)
-
-
-@pytest.fixture(scope="module")
-def full(tmp_path_factory):
-    return _make(tmp_path_factory, quick=False)
+quick, full = figure_fixtures("fig7.3", _files)
 
 
 def ours(entries, name):

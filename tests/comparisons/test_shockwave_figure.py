@@ -9,27 +9,17 @@ import json
 
 import pytest
 
-from comparisons import figures
 from spam.core.paths import REFERENCE
+from tests.conftest import figure_fixtures
 
 BOOK = json.loads((REFERENCE / "book-7.9-shockwave.json").read_text())
 
 
-def _make(tmp_path_factory, quick):
-    out = tmp_path_factory.mktemp("fig7.9")
-    entries = {e["name"]: e for e in figures.make("fig7.9", out, quick=quick)}
+def _files(out):
     assert (out / "fig7.9.png").stat().st_size > 10_000 and (out / "fig7.9.csv").exists()
-    return entries
 
 
-@pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    return _make(tmp_path_factory, quick=True)
-
-
-@pytest.fixture(scope="module")
-def full(tmp_path_factory):
-    return _make(tmp_path_factory, quick=False)
+quick, full = figure_fixtures("fig7.9", _files)
 
 
 def ours(entries, start):
