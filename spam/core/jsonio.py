@@ -13,6 +13,8 @@ import numpy as np
 
 def plain(x):
     """`x` with numpy values as Python ones and non-finite floats as None."""
+    if type(x) is float:  # the bulk of every time series: checked first
+        return x if math.isfinite(x) else None
     if isinstance(x, dict):
         return {str(k): plain(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
