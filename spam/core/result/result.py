@@ -85,7 +85,8 @@ def scene_name(run: dict) -> str:
 
 
 class Result:
-    """Everything a run produced. With `out_dir` set, each snapshot and the JSON are written as they arrive."""
+    """Everything a run produced. With `out_dir` set, each snapshot's files are written as it arrives and the JSON
+    whenever the time loop flushes (at least every minute, at every checkpoint and at the end)."""
 
     def __init__(self, solver: str, scene=None, out_dir=None, resolution: dict | None = None):
         self.solver = solver
@@ -157,8 +158,7 @@ class Result:
                 entry["npz"] = str(path.relative_to(self.out_dir))
         else:
             entry["arrays"] = arrays
-        self.snapshots.append(entry)
-        self.write()
+        self.snapshots.append(entry)  # in result.json from the time loop's next flush (not rewritten per snapshot)
         if "vtu" in entry:
             self._write_collection()
         return entry
