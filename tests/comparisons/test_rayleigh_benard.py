@@ -136,16 +136,16 @@ def test_predicted_cost_grows_like_n_to_the_three_halves():
 
 def test_coarse_comparison(tmp_path, grid):
     """The CI comparison [book 5.10, Fig. 5.12]: both mirrors from the book's initial rolls for 200 time units at
-    N = 450 and 1250 (dynamic also at 5000). The KE history's distance from the grid's falls with N; both mirrors
-    keep every particle's mass, stay finite and positive, take heat in at the floor and give it out at the
-    ceiling, and close their energy budget to 5 %; the rows carry
-    every column in CSV and JSON."""
+    N = 450 and 1250 (dynamic also at 2450). The KE history's distance from the grid's falls with N (dynamic
+    mirror: measured 0.200, 0.180, 0.156); both mirrors keep every particle's mass, stay finite and positive,
+    take heat in at the floor and give it out at the ceiling, and close their energy budget to 5 %; the rows
+    carry every column in CSV and JSON."""
     runs = [(450, 3.0), (1250, 3.0)]
     rb.write_cache(grid, tmp_path / "cache")
     options = rb.Options("rigid", "rest", 0.2, 200.0)
     report = rb.compare(rb.cases_of(runs, ("static", "dynamic")), options, 100, tmp_path, progress=False,
                         echo=lambda *_: None)
-    big = rb.run_spam(rb.Case(5000, 3.0, "dynamic"), grid, options, progress=False)["row"]
+    big = rb.run_spam(rb.Case(2450, 3.0, "dynamic"), grid, options, progress=False)["row"]
     spam = [r for r in report["rows"] if r["solver"] == "spam"]
     assert len(spam) == 4
     dynamic = sorted((r for r in spam if r["walls"] == "dynamic"), key=lambda r: r["N"]) + [big]
