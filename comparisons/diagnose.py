@@ -97,6 +97,7 @@ def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cach
     same field errors as a SPAM run's (the level's bilinear fields at the reference's nodes; `roll_shift` on the
     reference's mid-height row) and where the level's roll centres lie on its own mid-height row."""
     from comparisons.rayleigh_benard import compare_fields, grid_reference, roll_centres
+    from comparisons.rayleigh_benard.measures import mid_height_row
     from comparisons.report import markdown_table
 
     base = grid_reference(sides, reference, cache=cache, progress=False)
@@ -109,7 +110,7 @@ def grid_levels(levels, sides="rigid", reference=100, cache=Path("runs/grid-cach
         errors = compare_fields([f[name].reshape(gx.shape) for name in ("velocity_x", "velocity_y", "temperature")],
                                 base)
         x, y = grid.nodes()
-        mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+        mid = mid_height_row(y)
         rows.append({"zones": f"{grid.nx} x {grid.ny}", "ke_book": grid.ke_book, **errors,
                      "roll_centres": " ".join(f"{b:.3f}" for b in roll_centres(grid.fields()[1][mid], x[mid])),
                      "wall_seconds": grid.wall_seconds})

@@ -106,10 +106,15 @@ def roll_centres(vy, x) -> np.ndarray:
     return at[(at > x[0] + 2.0) & (at < x[-1] - 2.0)]
 
 
+def mid_height_row(y) -> int:
+    """The node row nearest mid-height, of a grid's node heights `y` (rows x columns)."""
+    return int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+
+
 def _centres(vy_spam, grid: GridReference):
     """(SPAM's, the grid's) roll centres at mid-height."""
     gx, gy = grid.nodes()
-    mid = int(np.argmin(np.abs(gy[:, 0] - 0.5 * (gy[0, 0] + gy[-1, 0]))))
+    mid = mid_height_row(gy)
     return roll_centres(vy_spam[mid], gx[mid]), roll_centres(grid.fields()[1][mid], gx[mid])
 
 

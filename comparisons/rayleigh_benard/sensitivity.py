@@ -14,7 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from comparisons.rayleigh_benard.measures import mid_height_row
 from comparisons.rayleigh_benard.sweep import Case
+
 
 def grid_variants(nx: int) -> dict[str, dict]:
     """One change each of the book's grid scene at `nx` zones across (nu = D_T = 0.25, g = 0.02, 100 x 50, insulated
@@ -48,7 +50,7 @@ def grid_sensitivity(nx=100, names=None, cache=Path("runs/grid-cache"), echo=pri
     for name in ["book", *[n for n in (names or variants) if n != "book"]]:
         grid = grid_reference("rigid", nx, cache=cache, progress=False, changes=variants[name])
         x, y = grid.nodes()
-        mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+        mid = mid_height_row(y)
         centres = roll_centres(grid.fields()[1][mid], x[mid])
         to_wall = centre_to_wall(grid.fields()[1][mid], x[mid])
         rows.append({"variant": name, "ke_book": grid.ke_book, "ke_change": grid.ke_book / rows[0]["ke_book"] - 1
@@ -73,7 +75,7 @@ def grid_relaxation(shift=1.9, t_end=900.0, every=150.0, nx=100, cache=Path("run
 
     grid = grid_reference("rigid", nx, cache=cache, progress=False)
     x, y = grid.nodes()
-    mid = int(np.argmin(np.abs(y[:, 0] - 0.5 * (y[0, 0] + y[-1, 0]))))
+    mid = mid_height_row(y)
     left, right = roll_centres(grid.fields()[1][mid], x[mid])
     vx, vy, e = warped_flow(grid, [left - shift, right + shift])
     state = grid.model.pack(grid.model.split(grid.state)[0], vx, vy, e)
@@ -139,7 +141,7 @@ def spam_sensitivity(N=2500, h_dx=2.523, t_book=900.0, remedy="recommended+shift
     out = Path(out)
     grid = grid_reference("rigid", 100, cache=out / "cache", progress=False)
     gx, gy = grid.nodes()
-    mid = int(np.argmin(np.abs(gy[:, 0] - 0.5 * (gy[0, 0] + gy[-1, 0]))))
+    mid = mid_height_row(gy)
     options, store = Options("rigid", "grid", 0.2, t_book), RunStore(out / "runs", echo=echo)
     rows = []
     for name in names or SPAM_VARIANTS:
