@@ -5,6 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 
+def _add_unit_accounts(model, out: dict) -> None:
+    """The series some effect units keep of their own (the 7.7 walls' impulse and energy), with their energies in
+    the total."""
+    for effect in model.effects:
+        if hasattr(effect, "series"):
+            account = effect.series()
+            out.update(account)
+            out["total_energy"] += sum(account[k] for k in getattr(effect, "energy_keys", ()))
+
+
 def diagnostics(model, fields: dict) -> dict:
     """Global quantities from the per-particle fields of `Rates.evaluate(..., with_energies=True)`.
 
@@ -59,11 +69,7 @@ def diagnostics(model, fields: dict) -> dict:
                 wall = f"{'xyz'[c // 2]}_{('lower', 'upper')[c % 2]}"
                 out[f"heat_{wall}"], out[f"work_{wall}"] = float(heat), float(work)
         out["reflection_energy"] = fields["reflection_energy"]
-    for effect in model.effects:  # the accounts some units keep (the walls' impulse and energy, book 7.7)
-        if hasattr(effect, "series"):
-            account = effect.series()
-            out.update(account)
-            out["total_energy"] += sum(account[k] for k in getattr(effect, "energy_keys", ()))
+    _add_unit_accounts(model, out)
     out["neighbours"] = float(fields["count"][:n].mean())
     if "rho" in fields:
         out.update(rho_min=float(fields["rho"][:n].min()), rho_max=float(fields["rho"][:n].max()))
