@@ -235,18 +235,17 @@ def compare_solid(args, out: Path, executor=None) -> int:
     from comparisons import solids
 
     dxs = tuple(args.dx or ([2.0, 1.0] if args.quick else [2.0, 1.0, 0.5]))
-    h_dxs, dt_dx, spam_set = tuple(args.h_dx or [3.0]), args.dt_dx or 0.1, tuple(args.spam_set or [])
-    t_load, speed = args.t_load or (500.0 if args.quick else 2000.0), args.speed or 0.5
-    t_end = args.t_end or (1.2 * t_load if args.problem == "tension" else 160.0)
-    shared = solids.shared_load(args.problem, t_load, speed, t_end)
+    options = solids.Options(tuple(args.h_dx or [3.0]), args.dt_dx or 0.1, args.fe_element,
+                             args.t_load or (500.0 if args.quick else 2000.0), args.speed or 0.5, args.t_end,
+                             bool(args.threshold), tuple(args.spam_set or []))
+    shared = solids.shared_load(args.problem, options.t_load, options.speed, options.end(args.problem))
     for dx in dxs:  # every particle scene validated before the finite elements run
-        for h in h_dxs:
-            solids.spam_scene(args.problem, dx, h, dt_dx, shared, extra=spam_set)
+        for h in options.h_dxs:
+            solids.spam_scene(args.problem, dx, h, options.dt_dx, shared, extra=options.spam_set)
     _threads(args.threads)
     staged = Staged(out, keep=("runs",))
     with staged as tmp:
-        report = solids.compare(args.problem, dxs, h_dxs, dt_dx, args.fe_element, t_load, speed, t_end, tmp,
-                                progress=not args.quiet, threshold=bool(args.threshold), spam_set=spam_set,
+        report = solids.compare(args.problem, dxs, options, tmp, progress=not args.quiet,
                                 earlier=staged.left_over("runs"), executor=executor)
     print(f"moved the comparison into {out}")
     return _exit_code(report["rows"])

@@ -264,36 +264,61 @@ def score(rows: list[dict], curves: dict, problem: str) -> None:
             r["curve_difference"] = curve_difference(curves[tag], reference)
 
 
-def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_element=None,
-            t_load: float = 2000.0, speed: float = 0.5, t_end: float | None = None,
-            out=Path("runs/compare-tension"), progress=True, echo=print, threshold=False, spam_set=(),
-            earlier=(), executor=None) -> dict:
-    """FE at each element size in `fe_element` (the finest is the reference), then SPAM at each spacing dx and
-    each h/dx, each run kept in the run store out/runs (which reuses the runs it, or the stores `earlier`, hold
-    and resumes the stopped ones) and run by `executor` (comparisons.executors.Executor, default serial; the
-    threshold bisection runs after them, one run at a time); rows written after each run, in this order whatever
-    the order of finishing (Ctrl-C keeps them)."""
-    from comparisons.executors import Executor
+@dataclass(frozen=True)
+class Options:
+    """What every run of a solid comparison shares: h/dx values, SPAM's time step per unit spacing, the FE element
+    sizes (the finest is the reference; None: the problem's default), the window load's ramp time (tension), the
+    ball's speed (penetration), the run length (None: 1.2 t_load or 160), the threshold bisection (penetration)
+    and `--spam-set` overrides of the particle scene."""
 
-    h_dxs = tuple(np.atleast_1d(h_dx).astype(float))
-    from comparisons.report import markdown_table, write_csv
+    h_dx: tuple = (3.0,)
+    dt_dx: float = 0.1
+    fe_element: object = None
+    t_load: float = 2000.0
+    speed: float = 0.5
+    t_end: float | None = None
+    threshold: bool = False
+    spam_set: tuple = ()
+
+    @property
+    def h_dxs(self) -> tuple:
+        return tuple(np.atleast_1d(self.h_dx).astype(float))
+
+    def fe_elements(self, problem: str) -> tuple:
+        return tuple(np.atleast_1d(self.fe_element or (1.0 if problem == "tension" else 0.5)).astype(float))
+
+    def end(self, problem: str) -> float:
+        return self.t_end if self.t_end is not None else 1.2 * self.t_load if problem == "tension" else 160.0
+
+
+def plan_of(problem: str, dxs, options: Options) -> list[tuple]:
+    """(tag, method, size, h/dx) of each run of the comparison: FE at each element size, then SPAM at each spacing
+    and h/dx."""
+    h_dxs = options.h_dxs
+    return [(f"fe-{element:g}", "fe", element, float("nan")) for element in options.fe_elements(problem)] + [
+        (f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else ""), "spam", dx, h) for dx in dxs for h in h_dxs]
+
+
+def compare(problem: str, dxs=(2.0, 1.0), options: Options = Options(), out=Path("runs/compare-tension"),
+            progress=True, echo=print, earlier=(), executor=None) -> dict:
+    """FE at each element size of `options` (the finest is the reference), then SPAM at each spacing dx and each
+    h/dx, each run kept in the run store out/runs (which reuses the runs it, or the stores `earlier`, hold and
+    resumes the stopped ones) and run by `executor` (comparisons.executors.Executor, default serial; the threshold
+    bisection runs after them, one run at a time); rows written after each run, in the plan's order whatever the
+    order of finishing (Ctrl-C keeps them)."""
+    from comparisons.executors import Executor
+    from comparisons.report import write_csv
     from spam.core.jsonio import write_json
     from spam.core.result import provenance
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     store = RunStore(out / "runs", earlier, echo)
-    if t_end is None:
-        t_end = 1.2 * t_load if problem == "tension" else 160.0
-    shared = shared_load(problem, t_load, speed, t_end)
-    fe_elements = tuple(np.atleast_1d(fe_element or (1.0 if problem == "tension" else 0.5)).astype(float))
-    rows, curves = [], {}
-    report = {"problem": problem, "shared": shared, "h_dx": list(h_dxs), "dt_dx": dt_dx, "spam_set": list(spam_set),
-              "provenance": provenance()}
-
-    executor, finished = executor or Executor(), {}
-    plan = [(f"fe-{element:g}", "fe", element, float("nan")) for element in fe_elements] + [
-        (f"spam-dx{dx:g}" + (f"-h{h:g}" if len(h_dxs) > 1 else ""), "spam", dx, h) for dx in dxs for h in h_dxs]
+    shared = shared_load(problem, options.t_load, options.speed, options.end(problem))
+    rows, curves, finished = [], {}, {}
+    report = {"problem": problem, "shared": shared, "h_dx": list(options.h_dxs), "dt_dx": options.dt_dx,
+              "spam_set": list(options.spam_set), "provenance": provenance()}
+    executor, plan = executor or Executor(), plan_of(problem, dxs, options)
 
     def record(i, res):
         """The rows and curves of the runs finished so far, in the plan's order, scored."""
@@ -308,15 +333,23 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
         write_json(out / "comparison.json", report)
 
     started = time.perf_counter()
-    tasks = [(problem, method, size, h, dt_dx, shared, (store.folder, store.earlier), progress and executor.serial,
-              spam_set) for _, method, size, h in plan]
+    tasks = [(problem, method, size, h, options.dt_dx, shared, (store.folder, store.earlier),
+              progress and executor.serial, options.spam_set) for _, method, size, h in plan]
     names = [f"{method} {'element' if method == 'fe' else 'dx'} {size:g}" + ("" if method == "fe" else f", h/dx {h:g}")
              for _, method, size, h in plan]
     executor.run(solid_run, tasks, record, names, [tag for tag, *_ in plan], echo)  # one tag, one run
-    if threshold and problem == "penetration":
-        report["thresholds"] = thresholds(dxs, h_dxs[0], dt_dx, min(fe_elements), t_end, store, echo)
+    if options.threshold and problem == "penetration":
+        report["thresholds"] = thresholds(dxs, options.h_dxs[0], options.dt_dx, min(options.fe_elements(problem)),
+                                          options.end(problem), store, echo)
         write_json(out / "comparison.json", report)
+    _summary(out, problem, rows, curves, report, time.perf_counter() - started, echo)
+    return report
+
+
+def _summary(out: Path, problem: str, rows, curves, report: dict, seconds: float, echo=print):
+    """The comparison's plot, its table and fits on the screen."""
     from comparisons.figures.comparison_plots import comparison_plot
+    from comparisons.report import markdown_table
 
     comparison_plot(out, problem, rows, curves, PROBLEMS[problem].quantities[0])
     show = [c for c in COLUMNS if c != "problem"] + [k for k in rows[-1] if k.endswith(("_diff", "_agrees"))
@@ -324,8 +357,7 @@ def compare(problem: str, dxs=(2.0, 1.0), h_dx=(3.0,), dt_dx: float = 0.1, fe_el
     echo(markdown_table(rows, list(dict.fromkeys(show))))
     for f in report["fits"]:
         echo(f["verdict"])
-    echo(f"total wall {time.perf_counter() - started:.0f} s; wrote {out / 'rows.csv'}, {out / 'comparison.json'}")
-    return report
+    echo(f"total wall {seconds:.0f} s; wrote {out / 'rows.csv'}, {out / 'comparison.json'}")
 
 
 def rescore(out: Path, echo=print) -> dict:

@@ -20,8 +20,8 @@ def penetration(tmp_path_factory):
     the 0.5 ball is through the SPAM plate (dx = 1) by t = 113, the FE plate by t = 100; every test here holds as
     well to t = 200 on the scene's 240 x 24 mesh."""
     out = tmp_path_factory.mktemp("penetration")
-    return {v: solids.compare("penetration", dxs=(2.0, 1.0), fe_element=1.0, speed=v, t_end=160.0,
-                              out=out / f"v{v}", progress=False, echo=_quiet) | {"out": out / f"v{v}"}
+    return {v: solids.compare("penetration", (2.0, 1.0), solids.Options(fe_element=1.0, speed=v, t_end=160.0),
+                              out / f"v{v}", progress=False, echo=_quiet) | {"out": out / f"v{v}"}
             for v in (0.25, 0.5)}
 
 
@@ -31,7 +31,7 @@ def tension(tmp_path_factory):
     at dx = 2 and 1, yield-strain differences 3.5e-4 and 1.7e-4, FE flow stress 0.0299; the tests here hold as
     well with the ramp over t = 500."""
     out = tmp_path_factory.mktemp("tension")
-    return solids.compare("tension", dxs=(2.0, 1.0), t_load=250.0, out=out, progress=False, echo=_quiet) | \
+    return solids.compare("tension", (2.0, 1.0), solids.Options(t_load=250.0), out, progress=False, echo=_quiet) | \
         {"out": out}
 
 
