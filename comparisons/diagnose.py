@@ -47,37 +47,95 @@ from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, grid_relaxati
     spam_sensitivity
 
 
-def transport_rate(scene, y: np.ndarray, effect: str) -> float:
-    """The rate of a smooth mode sin(k y) under `effect` alone (viscosity or heat_conduction), over the interior
-    particles more than 2 h from every wall, in units of its continuum rate -coefficient k^2."""
+#: where the wall-region transport rates are measured: the band a wall's images reach (within h of it, more
+#: than 2 h from every other wall), against the interior (more than 2 h from every wall)
+TRANSPORT_REGIONS = ("interior", "floor", "ceiling", "sides")
+
+
+def transport_rates(scene, y: np.ndarray, effect: str) -> dict[str, float]:
+    """The rate of a smooth mode f under `effect` alone (viscosity or heat_conduction; every other listed effect
+    off) on the arrangement `y`, in units of its continuum rate coefficient (lap f + grad ln rho . grad f) [book
+    2.5: eta = rho nu, kappa = rho c_v D_T; grad ln rho fitted locally over each particle's
+    neighbours], per region of TRANSPORT_REGIONS
+    (NaN where a region has no particles, as the sides of a periodic box), with `scatter`: the RMS of the interior
+    rates about the fitted one, over the RMS of the exact rate (the operator's particle-scale error).
+
+    The modes fit every wall rule's images exactly, so that a wall band's rate is 1 only when the wall passes the
+    right momentum or heat: sin(2 pi y / H) in u_x and T' for the interior, floor and ceiling (odd about both, as
+    no-slip and fixed-temperature mirrors are), sin(2 pi x / W) in u_y for the sides, and T' = cos(2 pi x / W)
+    there (even, as an insulated mirror is; sin for a side wall with a temperature)."""
     from spam.solver import initial_state
 
-    others = {f"effects.{name}": False for name in ("pressure", "gravity", "viscosity", "heat_conduction")
-              if name != effect and name in scene.effects}
-    alone = scene.replace(others)
+    alone = scene.replace({f"effects.{name}": False for name in scene.effects.keys() if name != effect})
     _, model, rates = initial_state(alone)
     lower, upper, h = np.asarray(scene.domain.lower), np.asarray(scene.domain.upper), scene.resolution.h
-    H = upper[1] - lower[1]
-    k = 2.0 * np.pi / H
-    inner = np.all((y[:, :2] > lower + 2 * h) & (y[:, :2] < upper - 2 * h), axis=1)
-    mode = np.sin(k * (y[:, 1] - lower[1]))
+    coefficient = scene.effects.viscosity.nu if effect == "viscosity" else scene.effects.heat_conduction.D_T
+    near = [(y[:, a] - lower[a] < s * h) | (upper[a] - y[:, a] < s * h) for s in (1, 2) for a in (0, 1)]
+    walled = [scene.boundaries[axis] != "periodic" for axis in ("x", "y")]  # the axes that have walls
+    far = [~near[2 + a] if walled[a] else np.ones(len(y), bool) for a in (0, 1)]  # 2 h from both walls of axis a
+    regions = {"interior": far[0] & far[1],
+               "floor": far[0] & (y[:, 1] - lower[1] < h) if walled[1] else None,
+               "ceiling": far[0] & (upper[1] - y[:, 1] < h) if walled[1] else None,
+               "sides": far[1] & near[0] if walled[0] else None}
+    rho = rates.evaluate(y, 0.0)["rho"][:len(y)]
+    log_rho_slope = _local_gradient(np.log(rho), y[:, :2], h)
+    rows = {}
+    for axis, names in ((1, ("interior", "floor", "ceiling")), (0, ("sides",))):
+        k = 2.0 * np.pi / (upper[axis] - lower[axis])
+        phase = k * (y[:, axis] - lower[axis])
+        insulated = axis == 0 and effect == "heat_conduction" and \
+            scene.boundaries.x_lower.temperature == "insulated"
+        mode = np.cos(phase) if insulated else np.sin(phase)
+        slope = (-np.sin(phase) if insulated else np.cos(phase)) * k  # d mode / d(axis)
+        rate, column = _response(rates, model, y, effect, mode, velocity_axis=1 - axis)
+        exact = coefficient * (-k * k * column + 0.01 * slope * log_rho_slope[:, axis])
+        for name in names:
+            inside = regions[name]
+            if inside is None or not inside.any():
+                rows[name] = float("nan")
+                continue
+            fit = float((rate[inside] * exact[inside]).sum() / (exact[inside] ** 2).sum())
+            rows[name] = fit
+            if name == "interior":
+                rows["scatter"] = float(np.sqrt(np.mean((rate[inside] - fit * exact[inside]) ** 2)
+                                                / np.mean(exact[inside] ** 2)))
+    return rows
+
+
+def _local_gradient(f, x, radius):
+    """The gradient of a particle field f at every particle by a weighted linear least-squares fit over the
+    particles within `radius` (one-sided at a wall, so no image is needed; weights (1 - r/radius)^2)."""
+    from scipy.spatial import cKDTree
+
+    i, j = cKDTree(x).query_pairs(radius, output_type="ndarray").T
+    i, j = np.concatenate([i, j]), np.concatenate([j, i])
+    d = x[j] - x[i]
+    w = (1.0 - np.linalg.norm(d, axis=1) / radius) ** 2
+    n, dim = x.shape
+    moments = np.zeros((n, dim, dim))
+    np.add.at(moments, i, w[:, None, None] * d[:, :, None] * d[:, None, :])
+    rhs = np.zeros((n, dim))
+    np.add.at(rhs, i, (w * (f[j] - f[i]))[:, None] * d)
+    return np.linalg.solve(moments, rhs[..., None])[..., 0]
+
+
+def _response(rates, model, y, effect, mode, velocity_axis):
+    """The rate of the perturbation 0.01 mode (in velocity component `velocity_axis`, at rest; or in T on top of
+    the state's own temperature) and the perturbation itself, per particle."""
     y = y.copy()  # a perturbed state, so the state's columns are set here (velocity, internal energy)
     y[:, 2:4] = 0.0
+    column = 0.01 * mode
     if effect == "viscosity":
-        y[:, 2] = 0.01 * mode
-        rate, column, coefficient = rates(y, 0.0)[:, 2], y[:, 2], scene.effects.viscosity.nu
-    else:  # the linear response of dT/dt to T' on top of the state's own temperature
-        before = (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e]
-        column = 0.01 * mode
-        y[:, rates.col_e] += column / (model.gamma - 1.0)
-        rate = (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e] - before
-        coefficient = scene.effects.heat_conduction.D_T
-    return float((rate[inner] * column[inner]).sum() / (column[inner] ** 2).sum()) / (-k * k * coefficient)
+        y[:, 2 + velocity_axis] = column
+        return rates(y, 0.0)[:, 2 + velocity_axis], column
+    before = (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e]  # the linear response of dT/dt to T'
+    y[:, rates.col_e] += column / (model.gamma - 1.0)
+    return (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e] - before, column
 
 
 def diagnose(out: Path, echo=print) -> list[dict]:
-    """One row per finished SPAM run of the comparison in `out`: moment errors and transport rates at its start
-    and at its end."""
+    """One row per finished SPAM run of the comparison in `out`: moment errors and the transport rates per region
+    (`transport_rates`) at its start and at its end."""
     from comparisons.rayleigh_benard import finished_runs
     from comparisons.report import markdown_table
     from spam.diagnostics import moment_errors
@@ -90,10 +148,11 @@ def diagnose(out: Path, echo=print) -> list[dict]:
         for when, snapshot in (("start", run["snapshots"][0]), ("end", run["snapshots"][-1])):
             state = np.load(folder / snapshot["npz"])
             y, t = state["y"], float(state["time"])
+            transport = {f"{short}_{region}": rate for effect, short in (("viscosity", "viscous"),
+                                                                          ("heat_conduction", "conduction"))
+                         for region, rate in transport_rates(scene, y, effect).items()}
             rows.append({"run": label, "when": when, "ke_field_error": row["ke_field_error"],
-                         **moment_errors(rates, y, t),
-                         "viscous_rate": transport_rate(scene, y, "viscosity"),
-                         "conduction_rate": transport_rate(scene, y, "heat_conduction")})
+                         **moment_errors(rates, y, t), **transport})
     echo(markdown_table(rows))
     return rows
 

@@ -4,7 +4,7 @@ is known."""
 import numpy as np
 import pytest
 
-from comparisons.diagnose import transport_rate
+from comparisons.diagnose import _local_gradient, transport_rates
 from comparisons.verify.flows import FLOWS
 from spam.diagnostics import moment_errors
 from spam.solver import initial_state
@@ -15,17 +15,38 @@ def test_transport_rates_converge_to_the_continuum_rates_on_a_lattice(remedy):
     """On the conducting rest state's square lattice (h = 3) a smooth mode sin(2 pi y / H) decays at nu k^2 and
     D_T k^2 to the kernel's error, which falls at about second order in H (measured -5.3 % and -1.7 % at H = 25
     and 50 for the book's gradient form, -1.5 % and -0.5 % for the pair form); the lattice's moment errors are
-    the lattice sums' (zeroth moment zero, first 0.003)."""
+    the lattice sums' (zeroth moment zero, first 0.003). Dynamic mirrors pass the mode's momentum and heat
+    exactly: the bands their images reach decay at the interior's rate, and the lattice has no scatter."""
     errors = []
     for n in (25, 50):
         scene = FLOWS["rest-state"].scene(n, 3.0, remedy, "dynamic")
         y, _, rates = initial_state(scene)
-        rates_of = [transport_rate(scene, y, effect) for effect in ("viscosity", "heat_conduction")]
-        assert rates_of[0] == pytest.approx(rates_of[1], abs=1e-10)  # the same operator for both fields
-        errors.append(1.0 - rates_of[0])
+        viscous, conduction = (transport_rates(scene, y, effect) for effect in ("viscosity", "heat_conduction"))
+        assert viscous["interior"] == pytest.approx(conduction["interior"], abs=1e-10)  # the same operator
+        assert viscous["floor"] == pytest.approx(viscous["interior"], abs=1e-6)
+        assert conduction["ceiling"] == pytest.approx(conduction["interior"], abs=1e-6)
+        assert viscous["scatter"] < 1e-6 and abs(conduction["sides"] - 1.0) < 0.02
+        errors.append(1.0 - viscous["interior"])
         moments = moment_errors(rates, y, 0.0)
         assert moments["zeroth_moment"] < 1e-14 and moments["first_moment"] < 0.004
     assert 0.0 < errors[1] < 0.02 and np.log2(errors[0] / errors[1]) > 1.3
+
+
+def test_the_wall_bands_show_a_wall_rule_that_passes_too_little():
+    """Static mirrors (images that hold the wall's velocity and temperature, not the values that continue the
+    profile through the wall) pass half the gradient a smooth mode needs at the wall: the floor band's rate is
+    far from the interior's (measured 0.38 against 0.985 at H = 25), where the dynamic mirror's is the
+    interior's (the test above)."""
+    scene = FLOWS["rest-state"].scene(25, 3.0, "recommended", "static")
+    y, _, _ = initial_state(scene)
+    rates = transport_rates(scene, y, "viscosity")
+    assert abs(rates["floor"] - rates["interior"]) > 0.3
+
+
+def test_the_local_gradient_is_exact_for_a_linear_field_on_a_disordered_arrangement():
+    x = np.random.default_rng(5).uniform(0.0, 20.0, (600, 2))
+    f = 0.3 * x[:, 0] - 1.7 * x[:, 1] + 2.0
+    assert np.allclose(_local_gradient(f, x, 3.0), [0.3, -1.7], atol=1e-10)
 
 
 def test_the_grids_own_error_against_its_reference(tmp_path):
