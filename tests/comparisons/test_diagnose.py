@@ -43,6 +43,23 @@ def test_the_wall_bands_show_a_wall_rule_that_passes_too_little():
     assert abs(rates["floor"] - rates["interior"]) > 0.3
 
 
+def test_the_pair_transport_error_on_a_disordered_arrangement_grows_at_fixed_h_dx():
+    """The pair viscosity and conduction are not consistent on a disordered arrangement: for a linear field they
+    give 2 nu grad f . sum_j V_j grad_i w_ij, the zeroth-moment error over h, so at fixed h/dx their
+    particle-scale error grows with resolution while their mean on the mode converges. On the relaxed glass
+    start of the rest state (h/dx = 3) the interior scatter is 0.020 and 0.034 at H = 25 and 50 (0.075 at 100),
+    the fitted rate 0.984 and 0.992 (README, "What holds the last 0.86")."""
+    scatter, mean = [], []
+    for n in (25, 50):
+        scene = FLOWS["rest-state"].scene(n, 3.0, "recommended+relaxed-start", "dynamic")
+        y, _, _ = initial_state(scene)
+        rates = transport_rates(scene, y, "heat_conduction")
+        scatter.append(rates["scatter"])
+        mean.append(rates["interior"])
+    assert 0.01 < scatter[0] and scatter[1] > 1.4 * scatter[0]
+    assert abs(1.0 - mean[1]) < abs(1.0 - mean[0]) < 0.03
+
+
 def test_the_local_gradient_is_exact_for_a_linear_field_on_a_disordered_arrangement():
     x = np.random.default_rng(5).uniform(0.0, 20.0, (600, 2))
     f = 0.3 * x[:, 0] - 1.7 * x[:, 1] + 2.0
