@@ -83,6 +83,16 @@ class Twin:
             self.times.append(t)
         self.y = self.rates.post_step(y_ref + delta * (self.keys.separation / d), t)
 
+    def carried(self) -> dict:
+        """What a checkpoint keeps of the twin besides its right-hand side's own: its state and its growth so
+        far, so that a resumed run continues the same twin (`carry`)."""
+        return {"y": self.y, "steps": np.int64(self.steps), "growth": np.asarray(self.growth, float),
+                "times": np.asarray(self.times, float)}
+
+    def carry(self, saved: dict):
+        self.y, self.steps = saved["y"], int(saved["steps"])
+        self.growth, self.times = saved["growth"].tolist(), saved["times"].tolist()
+
     def running(self) -> float:
         """The exponent so far (nan before the first interval after the transient)."""
         if not self.growth:

@@ -169,22 +169,20 @@ def run(scene, out_dir=None, progress=True, state_factory=initial_state, solver_
     step = INTEGRATORS[scene.time.integrator]
     result = Result(solver_name, scene, out_dir, resolution=_resolution(scene, model, dt, n_steps))
     clock = {"t": 0.0, "y": y}
-    first = restore(result, model, rates, clock, out_dir) if resume else 0
-    twin = None
-    if "lyapunov" in scene.diagnostics:  # a second trajectory with its own right-hand side [book 6.8]
-        _, twin_model, twin_rates = state_factory(scene)
-        twin = lyapunov.Twin(scene.diagnostics.lyapunov, clock["y"].copy(), twin_model, twin_rates, step, dt)
+    first, saved = restore(result, model, rates, clock, out_dir) if resume else (0, {})
+    twin = _twin(scene, state_factory, clock["y"], step, dt, saved)
 
     def checkpoint(n):
-        skin = rates.skin_checkpoint() if hasattr(rates, "skin_checkpoint") else {}  # rates without a kept table
-        result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **carried(model, rates), **skin})
+        twin_kept = {} if twin is None else {**twin.carried(), **kept(twin.model, twin.rates)}
+        result.write_checkpoint(n, {"y": clock["y"], "time": clock["t"], **kept(model, rates),
+                                    **{f"{TWIN}{k}": v for k, v in twin_kept.items()}})
 
-    def advance():  # time and state change together, so that an interrupt saves a consistent pair
+    def advance():  # time, state and twin change together, so that an interrupt saves a consistent set
         t_new = clock["t"] + dt
         y_new = rates.post_step(step(rates, clock["y"], clock["t"], dt), t_new)
-        clock["t"], clock["y"] = t_new, y_new
         if twin is not None:
-            twin.advance(clock["y"], clock["t"])
+            twin.advance(y_new, t_new)
+        clock["t"], clock["y"] = t_new, y_new
 
     def observe():
         fields = rates.evaluate(clock["y"], clock["t"], with_energies=True)
@@ -227,15 +225,45 @@ def _resolution(scene, model, dt: float, steps: int) -> dict:
     return out
 
 
-def restore(result, model, rates, clock, out_dir) -> int:
+#: the prefix of the Lyapunov twin's arrays in a checkpoint
+TWIN = "twin."
+
+
+def _twin(scene, state_factory, y, step, dt, saved: dict):
+    """The Lyapunov twin of a scene that lists `[diagnostics.lyapunov]` (a second trajectory with its own
+    right-hand side [book 6.8]), continued from the checkpoint's arrays `saved` when they hold one; else None."""
+    if "lyapunov" not in scene.diagnostics:
+        return None
+    _, model, rates = state_factory(scene)
+    twin = lyapunov.Twin(scene.diagnostics.lyapunov, y.copy(), model, rates, step, dt)
+    own = {k[len(TWIN):]: v for k, v in saved.items() if k.startswith(TWIN)}
+    if own:
+        twin.carry(own)
+        resume_kept(model, rates, own)
+    return twin
+
+
+def restore(result, model, rates, clock, out_dir) -> tuple[int, dict]:
     """Continue from the checkpoint in out_dir: the state, the time and what the right-hand side carries between
-    steps; returns the step to continue after."""
+    steps; returns the step to continue after and the checkpoint's arrays."""
     first, saved = result.restore(out_dir)
     clock["t"], clock["y"] = float(saved["time"]), saved["y"]
+    resume_kept(model, rates, saved)
+    return first, saved
+
+
+def kept(model, rates) -> dict:
+    """What a checkpoint keeps of a right-hand side: what it carries between steps (`carried`) and, where it
+    keeps a neighbour table, that table's last build (not every rates class keeps one: molecular dynamics)."""
+    skin = rates.skin_checkpoint() if hasattr(rates, "skin_checkpoint") else {}
+    return {**carried(model, rates), **skin}
+
+
+def resume_kept(model, rates, saved: dict):
+    """Give a right-hand side back what `kept` saved."""
     carry(model, rates, saved)
     if hasattr(rates, "resume_skin"):
         rates.resume_skin(saved)
-    return first
 
 
 def carried(model, rates) -> dict:

@@ -82,3 +82,31 @@ def test_scatterer_exponent_to_t_200():
     periodic scatterer lattice gives 1.95 +- 0.08: about 20 % below the book (SPEC B.1b computed 2.05)."""
     ly = md.run(load_scene("book-1.3-scatterer", {"time.t_end": 200.0}), progress=False).final["lyapunov"]
     assert 1.7 < ly["exponent"] < 0.92 * BOOK["lyapunov_6_8"]["largest_exponent"] and ly["standard_error"] < 0.15
+
+
+def test_a_resumed_run_continues_the_same_twin_bit_for_bit(tmp_path, monkeypatch):
+    """The twin's state, its growth so far and its neighbour table's last build are in the checkpoint: a run
+    interrupted in the middle of the twin's step and resumed gives the exponent of the uninterrupted run to the
+    last bit (without them the resumed run started a new twin from the reference and a new growth record)."""
+    from spam.integrators import INTEGRATORS
+
+    changes = {"time.dt": 0.05, "time.t_end": 20.0,
+               "diagnostics.lyapunov": {"separation": 1e-7, "transient": 2.0, "interval": 10, "seed": 3}}
+    scene = load_scene(TRIANGULAR, changes)
+    whole = solver.run(scene, progress=False).final["lyapunov"]
+    rk4, calls = INTEGRATORS[scene.time.integrator], {"n": 0}
+
+    def stopping(rates, y, t, dt):
+        calls["n"] += 1
+        if calls["n"] == 300:  # the reference and the twin step in turn: this is the twin's 150th step
+            raise KeyboardInterrupt
+        return rk4(rates, y, t, dt)
+
+    monkeypatch.setitem(INTEGRATORS, scene.time.integrator, stopping)
+    with pytest.raises(KeyboardInterrupt):
+        solver.run(scene, out_dir=tmp_path, progress=False)
+    monkeypatch.setitem(INTEGRATORS, scene.time.integrator, rk4)
+    resumed = solver.run(scene, out_dir=tmp_path, progress=False, resume=True)
+    assert resumed.provenance["resumed"]["step"] == 149
+    assert resumed.final["lyapunov"] == whole
+    assert np.isfinite(whole["exponent"]) and whole["exponent"] > 0.0

@@ -13,12 +13,13 @@ OURS = json.loads((DATA / "reference" / "book-2.12-fd-converged.json").read_text
 
 
 def test_kinetic_energy_converges_at_second_order_on_coarse_grids():
-    """CI variant: 20 x 10, 40 x 20, 80 x 40. Measured order 2.05; the limit agrees with the 320 x 160 sweep's."""
+    """CI variant: 20 x 10, 40 x 20, 80 x 40. Measured order 2.05; the limit, 15.3230, agrees with the 40-320 sweep's
+    15.3196 to 0.0034."""
     rows = sweep(SCENE, ((20, 10), (40, 20), (80, 40)), changes={"time.safety": 1.0})
     fit = richardson([r["dx"] for r in rows], [r["kinetic_energy"] for r in rows])
     assert fit["order"] == pytest.approx(2.0, abs=0.15)
     fine = OURS["periodic"]["kinetic_energy"]
-    assert fit["extrapolated"] == pytest.approx(fine["extrapolated"], abs=0.02)
+    assert fit["extrapolated"] == pytest.approx(fine["extrapolated"], abs=0.005)  # measured 0.0034
 
 
 @pytest.mark.slow
