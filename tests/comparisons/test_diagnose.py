@@ -47,7 +47,7 @@ def test_the_pair_transport_error_on_a_disordered_arrangement_grows_at_fixed_h_d
     """The pair viscosity and conduction are not consistent on a disordered arrangement: for a linear field they
     give 2 nu grad f . sum_j V_j grad_i w_ij, the zeroth-moment error over h, so at fixed h/dx their
     particle-scale error grows with resolution while their mean on the mode converges. On the relaxed glass
-    start of the rest state (h/dx = 3) the interior scatter is 0.020 and 0.034 at H = 25 and 50 (0.075 at 100),
+    start of the rest state (h/dx = 3) the interior scatter is 0.020 and 0.034 at H = 25 and 50,
     the fitted rate 0.984 and 0.992 (README, "What holds the last 0.86")."""
     scatter, mean = [], []
     for n in (25, 50):

@@ -110,3 +110,16 @@ def test_a_resumed_run_continues_the_same_twin_bit_for_bit(tmp_path, monkeypatch
     assert resumed.provenance["resumed"]["step"] == 149
     assert resumed.final["lyapunov"] == whole
     assert np.isfinite(whole["exponent"]) and whole["exponent"] > 0.0
+
+
+def test_the_thermostatted_shear_flow_of_book_6_13_is_lyapunov_unstable():
+    """Book 6.13: "the flows are Lyapunov-unstable, yet the time-averaged shear stress converges rapidly". The
+    isoenergetic sheared MD box at N = 64 (E/N = 1, shear rate 0.5), averaged over t = 2-12: lambda_1 about 3,
+    the size of the 1.9 gas's (README, "6.13"), far above its block standard error, beside a finite viscosity."""
+    changes = {"domain.upper": [8.0, 8.0], "initial.counts": [8, 8], "initial.kinetic_energy": 64.0,
+               "time.t_end": 12.0, "diagnostics.viscosity.transient": 2.0,
+               "diagnostics.lyapunov": {"separation": 1e-7, "transient": 2.0, "interval": 20, "seed": 1}}
+    final = md.run(load_scene("book-6.13-shear-flow-md", changes), progress=False).final
+    ly = final["lyapunov"]
+    assert 2.0 < ly["exponent"] < 4.0 and ly["exponent"] > 20.0 * ly["standard_error"]
+    assert final["viscosity"]["eta"] > 5.0 * final["viscosity"]["standard_error"]
