@@ -55,20 +55,22 @@ TRANSPORT_REGIONS = ("interior", "floor", "ceiling", "sides")
 def transport_rates(scene, y: np.ndarray, effect: str) -> dict[str, float]:
     """The rate of a smooth mode f under `effect` alone (viscosity or heat_conduction; every other listed effect
     off) on the arrangement `y`, in units of its continuum rate coefficient (lap f + grad ln rho . grad f) [book
-    2.5: eta = rho nu, kappa = rho c_v D_T; grad ln rho fitted locally over each particle's
-    neighbours], per region of TRANSPORT_REGIONS
-    (NaN where a region has no particles, as the sides of a periodic box), with `scatter`: the RMS of the interior
-    rates about the fitted one, over the RMS of the exact rate (the operator's particle-scale error).
+    2.5: eta = rho nu, kappa = rho c_v D_T; grad ln rho fitted locally over each particle's neighbours], per
+    region of TRANSPORT_REGIONS (NaN where a region has no particles, as the sides of a periodic box), with
+    `scatter`: the RMS of the interior rates about the fitted one, over the RMS of the exact rate (the
+    operator's particle-scale error).
 
     The modes fit every wall rule's images exactly, so that a wall band's rate is 1 only when the wall passes the
-    right momentum or heat: sin(2 pi y / H) in u_x and T' for the interior, floor and ceiling (odd about both, as
-    no-slip and fixed-temperature mirrors are), sin(2 pi x / W) in u_y for the sides, and T' = cos(2 pi x / W)
-    there (even, as an insulated mirror is; sin for a side wall with a temperature)."""
+    right momentum or heat: sin(2 pi y / H) in u_x and T' for the interior; its second harmonic for the floor and
+    ceiling (odd about both, as no-slip and fixed-temperature mirrors are; the harmonic keeps the density term
+    small beside the mode's own); for the sides sin(k x) in u_y and T' = cos(k x) (even, as an insulated mirror
+    is; sin for a side wall with a temperature), k = 2 pi n / W the harmonic nearest 4 pi / H."""
     from spam.solver import initial_state
 
     alone = scene.replace({f"effects.{name}": False for name in scene.effects.keys() if name != effect})
     _, model, rates = initial_state(alone)
     lower, upper, h = np.asarray(scene.domain.lower), np.asarray(scene.domain.upper), scene.resolution.h
+    size = upper - lower
     coefficient = scene.effects.viscosity.nu if effect == "viscosity" else scene.effects.heat_conduction.D_T
     near = [(y[:, a] - lower[a] < s * h) | (upper[a] - y[:, a] < s * h) for s in (1, 2) for a in (0, 1)]
     walled = [scene.boundaries[axis] != "periodic" for axis in ("x", "y")]  # the axes that have walls
@@ -77,28 +79,23 @@ def transport_rates(scene, y: np.ndarray, effect: str) -> dict[str, float]:
                "floor": far[0] & (y[:, 1] - lower[1] < h) if walled[1] else None,
                "ceiling": far[0] & (upper[1] - y[:, 1] < h) if walled[1] else None,
                "sides": far[1] & near[0] if walled[0] else None}
-    rho = rates.evaluate(y, 0.0)["rho"][:len(y)]
-    log_rho_slope = _local_gradient(np.log(rho), y[:, :2], h)
+    log_rho_slope = _local_gradient(np.log(rates.evaluate(y, 0.0)["rho"][:len(y)]), y[:, :2], h)
+    sides_k = 2.0 * np.pi * max(1, round(2.0 * size[0] / size[1])) / size[0]
     rows = {}
-    for axis, names in ((1, ("interior", "floor", "ceiling")), (0, ("sides",))):
-        k = 2.0 * np.pi / (upper[axis] - lower[axis])
+    for axis, k, names in ((1, 2.0 * np.pi / size[1], ("interior",)), (1, 4.0 * np.pi / size[1], ("floor", "ceiling")),
+                           (0, sides_k, ("sides",))):
         phase = k * (y[:, axis] - lower[axis])
-        insulated = axis == 0 and effect == "heat_conduction" and \
-            scene.boundaries.x_lower.temperature == "insulated"
-        mode = np.cos(phase) if insulated else np.sin(phase)
-        slope = (-np.sin(phase) if insulated else np.cos(phase)) * k  # d mode / d(axis)
+        even = axis == 0 and effect == "heat_conduction" and scene.boundaries.x_lower.temperature == "insulated"
+        mode, slope = (np.cos(phase), -k * np.sin(phase)) if even else (np.sin(phase), k * np.cos(phase))
         rate, column = _response(rates, model, y, effect, mode, velocity_axis=1 - axis)
         exact = coefficient * (-k * k * column + 0.01 * slope * log_rho_slope[:, axis])
         for name in names:
             inside = regions[name]
-            if inside is None or not inside.any():
-                rows[name] = float("nan")
-                continue
-            fit = float((rate[inside] * exact[inside]).sum() / (exact[inside] ** 2).sum())
-            rows[name] = fit
-            if name == "interior":
-                rows["scatter"] = float(np.sqrt(np.mean((rate[inside] - fit * exact[inside]) ** 2)
-                                                / np.mean(exact[inside] ** 2)))
+            rows[name] = float("nan") if inside is None or not inside.any() else \
+                float((rate[inside] * exact[inside]).sum() / (exact[inside] ** 2).sum())
+        if "interior" in names:
+            rows["scatter"] = float(np.sqrt(np.mean((rate - rows["interior"] * exact)[regions["interior"]] ** 2)
+                                            / np.mean(exact[regions["interior"]] ** 2)))
     return rows
 
 

@@ -15,32 +15,35 @@ def test_transport_rates_converge_to_the_continuum_rates_on_a_lattice(remedy):
     """On the conducting rest state's square lattice (h = 3) a smooth mode sin(2 pi y / H) decays at nu k^2 and
     D_T k^2 to the kernel's error, which falls at about second order in H (measured -5.3 % and -1.7 % at H = 25
     and 50 for the book's gradient form, -1.5 % and -0.5 % for the pair form); the lattice's moment errors are
-    the lattice sums' (zeroth moment zero, first 0.003). Dynamic mirrors pass the mode's momentum and heat
-    exactly: the bands their images reach decay at the interior's rate, and the lattice has no scatter."""
-    errors = []
+    the lattice sums' (zeroth moment zero, first 0.003). Dynamic mirrors pass the wall modes' momentum and heat
+    exactly: the floor, ceiling and side bands (the same wavenumber 4 pi / H here) decay at one rate, the lattice
+    kernel's at that wavenumber (pair form -5.1 % and -1.5 %), and the lattice has no scatter."""
+    errors, band_errors = [], []
     for n in (25, 50):
         scene = FLOWS["rest-state"].scene(n, 3.0, remedy, "dynamic")
         y, _, rates = initial_state(scene)
         viscous, conduction = (transport_rates(scene, y, effect) for effect in ("viscosity", "heat_conduction"))
         assert viscous["interior"] == pytest.approx(conduction["interior"], abs=1e-10)  # the same operator
-        assert viscous["floor"] == pytest.approx(viscous["interior"], abs=1e-6)
-        assert conduction["ceiling"] == pytest.approx(conduction["interior"], abs=1e-6)
-        assert viscous["scatter"] < 1e-6 and abs(conduction["sides"] - 1.0) < 0.02
+        bands = [rates[name] for rates in (viscous, conduction) for name in ("floor", "ceiling", "sides")]
+        assert bands == pytest.approx([bands[0]] * 6, abs=1e-6) and viscous["scatter"] < 1e-6
         errors.append(1.0 - viscous["interior"])
+        band_errors.append(1.0 - bands[0])
         moments = moment_errors(rates, y, 0.0)
         assert moments["zeroth_moment"] < 1e-14 and moments["first_moment"] < 0.004
     assert 0.0 < errors[1] < 0.02 and np.log2(errors[0] / errors[1]) > 1.3
+    assert 0.0 < band_errors[1] < 0.06 and np.log2(band_errors[0] / band_errors[1]) > 1.3
 
 
 def test_the_wall_bands_show_a_wall_rule_that_passes_too_little():
     """Static mirrors (images that hold the wall's velocity and temperature, not the values that continue the
-    profile through the wall) pass half the gradient a smooth mode needs at the wall: the floor band's rate is
-    far from the interior's (measured 0.38 against 0.985 at H = 25), where the dynamic mirror's is the
-    interior's (the test above)."""
-    scene = FLOWS["rest-state"].scene(25, 3.0, "recommended", "static")
-    y, _, _ = initial_state(scene)
-    rates = transport_rates(scene, y, "viscosity")
-    assert abs(rates["floor"] - rates["interior"]) > 0.3
+    profile through the wall) pass too little of a smooth mode's flux: at H = 25 the floor band decays at 0.75 of
+    the continuum rate, against 0.95 with dynamic mirrors (the kernel's own error, the test above)."""
+    floor = {}
+    for walls in ("static", "dynamic"):
+        scene = FLOWS["rest-state"].scene(25, 3.0, "recommended", walls)
+        y, _, _ = initial_state(scene)
+        floor[walls] = transport_rates(scene, y, "viscosity")["floor"]
+    assert floor["dynamic"] - floor["static"] > 0.15
 
 
 def test_the_pair_transport_error_on_a_disordered_arrangement_grows_at_fixed_h_dx():
