@@ -71,6 +71,9 @@ SCHEMA = {
         "observe_interval": Key(float, 10.0, "time between time-series samples", check=positive),
         "snapshot_interval": Key(float, 0.0, "time between field snapshots (0: first and last only)",
                                  check=non_negative),
+        "checkpoint_minutes": Key(float, 10.0, "full checkpoint (checkpoint.npz, to resume from with `spamcv run "
+                                               "--resume`) at least this often in wall time; Ctrl-C writes one too",
+                                  check=positive),
     },
     "effects": Table({
         "viscosity": {
@@ -176,8 +179,9 @@ def node_sampler(model, y):
     return sample
 
 
-def run(scene, out_dir=None, progress=True, state=None) -> Result:
-    """Integrate the scene to t_end or to the steady state; `state` (a state vector) overrides the initial state.
+def run(scene, out_dir=None, progress=True, state=None, resume: bool = False) -> Result:
+    """Integrate the scene to t_end or to the steady state; `state` (a state vector) overrides the initial state;
+    `resume`: continue from the checkpoint in `out_dir`, to the same result as the run never stopped.
 
     The result also carries `.state` (the final state vector) and `.model` (for cross-checks and plots).
     """
@@ -185,30 +189,25 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     if state is not None:
         y0 = np.array(state, dtype=float)
         y0[model.size - BUDGET:] = 0.0
-    limits = model.stable_dt(y0)
-    tm = scene.time
-    dt = tm.safety * min(limits.values()) if tm.dt == "auto" else float(tm.dt)
-    require_stable_dt(dt, {k: (v, f"the RK4 {k} limit of the initial state, SPEC A.13.4") for k, v in limits.items()},
-                      tm.unchecked_dt)
-    n_steps = int(np.ceil(tm.t_end / dt - 1e-9))
+    dt = _time_step(scene, model, y0)
+    n_steps = int(np.ceil(scene.time.t_end / dt - 1e-9))
     observe_every = max(1, int(round(scene.output.observe_interval / dt)))
     snapshot_every = int(round(scene.output.snapshot_interval / dt)) if scene.output.snapshot_interval else 0
     g = model.grid
     result = Result("fd", scene, out_dir, resolution={"nx": g.nx, "ny": g.ny, "dx": g.dx, "dt": dt})
-    result.counters.update({"dt_limits": limits, "zones": g.nx * g.ny})
-    clock = {"t": 0.0, "step": 0, "y": y0.copy()}
-    energy0 = _energy(model, y0)
-    detector = SteadyStateDetector(("kinetic_energy", "nusselt_bottom", "nusselt_top"), tm.steady_tolerance,
-                                   tm.steady_window)
+    result.counters.update({"dt_limits": model.stable_dt(y0), "zones": g.nx * g.ny})
+    clock = {"t": 0.0, "step": 0, "y": y0.copy(), "energy0": _energy(model, y0)}
+    detector = SteadyStateDetector(("kinetic_energy", "nusselt_bottom", "nusselt_top"), scene.time.steady_tolerance,
+                                   scene.time.steady_window)
+    first = _restore(result, clock, detector, out_dir, dt) if resume else 0
 
-    def advance():
-        clock["y"] = rk4_step(model.rates, clock["y"], clock["t"], dt)
-        clock["step"] += 1
-        clock["t"] = clock["step"] * dt
+    def advance():  # state, step and time change together, so that an interrupt saves a consistent set
+        y = rk4_step(model.rates, clock["y"], clock["t"], dt)
+        clock.update(y=y, step=clock["step"] + 1, t=(clock["step"] + 1) * dt)
 
     def observe():
         d = model.diagnostics(clock["y"], nums["conduction_flux"])
-        change = _energy(model, clock["y"]) - energy0
+        change = _energy(model, clock["y"]) - clock["energy0"]
         row = {"time": clock["t"], **d,
                "energy_change": change, "energy_budget_residual": change - sum(d[k] for k in BUDGET_TERMS)}
         detector.update(clock["t"], row)
@@ -217,16 +216,18 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
     def save(step, tag, st):
         _snapshot(result, model, st["y"], st["t"], step, tag)
 
+    def checkpoint(step):
+        result.write_checkpoint(step, {"y": clock["y"], "time": clock["t"], "energy0": clock["energy0"]})
+
     stepper = Stepper(advance, observe, lambda: health(model, clock["y"]),
-                      lambda: {"y": clock["y"].copy(), "t": clock["t"]}, save,
-                      clock=lambda: clock["t"],
-                      stop=lambda: "steady" if detector.reached_at is not None and tm.stop_at_steady else None)
-    run_steps(result, stepper, Schedule(n_steps, observe_every, snapshot_every, progress=progress,
-                                        label=f"fd {scene.name}"))
+                      lambda: {"y": clock["y"].copy(), "t": clock["t"]}, save, clock=lambda: clock["t"],
+                      stop=lambda: "steady" if detector.reached_at is not None and scene.time.stop_at_steady else None,
+                      checkpoint=checkpoint)
+    run_steps(result, stepper, Schedule(n_steps, observe_every, snapshot_every, first_step=first,
+                                        checkpoint_seconds=60.0 * scene.output.checkpoint_minutes,
+                                        progress=progress, label=f"fd {scene.name}"))
     result.final = _final(result, nums, detector, clock, model, dt)
-    result.state = clock["y"]
-    result.model = model
-    result.sampler = node_sampler(model, clock["y"])
+    result.state, result.model, result.sampler = clock["y"], model, node_sampler(model, clock["y"])
     if result.out_dir is not None:
         from continuum.fd.plots import plot_fields
 
@@ -234,6 +235,27 @@ def run(scene, out_dir=None, progress=True, state=None) -> Result:
                     f"{scene.name}: t = {clock['t']:.0f}, KE = {result.final['kinetic_energy']:.3g}")
     result.write()
     return result
+
+
+def _time_step(scene, model: Model, y0) -> float:
+    """The scene's dt, or `safety` times the smallest RK4 limit of the initial state; a given dt above a limit is
+    refused unless `time.unchecked_dt`."""
+    limits, tm = model.stable_dt(y0), scene.time
+    dt = tm.safety * min(limits.values()) if tm.dt == "auto" else float(tm.dt)
+    require_stable_dt(dt, {k: (v, f"the RK4 {k} limit of the initial state, SPEC A.13.4") for k, v in limits.items()},
+                      tm.unchecked_dt)
+    return dt
+
+
+def _restore(result, clock, detector, out_dir, dt) -> int:
+    """Continue from the checkpoint in out_dir: the state, its step and the initial energy the budget counts
+    from; the steady-state test is fed the restored series again. Returns the step to continue after."""
+    first, saved = result.restore(out_dir)
+    clock.update(step=first, t=first * dt, y=saved["y"], energy0=float(saved["energy0"]))
+    series = result.series
+    for i, t in enumerate(series["time"]):
+        detector.update(t, {name: series[name][i] for name in detector.names})
+    return first
 
 
 def health(model: Model, y) -> str | None:

@@ -92,9 +92,10 @@ def run_steps(result: Result, stepper: Stepper, schedule: Schedule) -> Result:
             if step % schedule.observe_every == 0 or step == n_steps or problem:
                 good = _observation(result, stepper, schedule, clock, step, good, problem)
                 early = stepper.stop() if stepper.stop is not None else None
-                if early:
+                if early:  # a finished run too (steady, say): it needs no checkpoint
                     stepper.save(step, None, good[1])
                     result.status = early
+                    result.discard_checkpoint()
                     return result
             if schedule.snapshot_every and step % schedule.snapshot_every == 0 and step != n_steps:
                 stepper.save(step, None, stepper.state())
