@@ -76,8 +76,8 @@ def resumed_run(args):
         raise OptionError(f"option --resume = {args.resume!r}: {exc}") from None
     run = read_result(folder)
     scene = load_scene(run["provenance"]["scene"]["scene"])
-    if scene.solver not in ("spam", "md", "fd"):
-        raise OptionError(f"option --resume: solver {scene.solver!r} writes no checkpoints (spam, md and fd do)")
+    if scene.solver not in ("spam", "md", "fd", "fe"):
+        raise OptionError(f"option --resume: solver {scene.solver!r} writes no checkpoints")
     import numba
 
     _threads(args.threads or min(run["provenance"]["threads"], numba.config.NUMBA_NUM_THREADS))

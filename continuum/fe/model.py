@@ -211,6 +211,30 @@ class Body:
         if self.projectile is not None:
             _, self.penalty = self.projectile.contact_forces(self.x)
 
+    # -- checkpoints ------------------------------------------------------------------------------------------
+    #: what a step reads and writes besides the mesh, the material and the loads' fixed data
+    STATE = ("x", "v", "s", "eps_p", "elastic_work", "q_visc", "alive", "diag", "f_int", "dt", "dt_prev", "time",
+             "steps", "eroded_mass", "end_force", "penalty")
+
+    def checkpoint(self) -> dict:
+        """The body's state as the arrays of a checkpoint: `resume` continues from it bit for bit."""
+        arrays = {name: np.asarray(getattr(self, name)) for name in self.STATE}
+        arrays.update({f"totals.{k}": np.float64(v) for k, v in self.totals.items()})
+        if self.first_erosion is not None:
+            arrays["first_erosion"] = np.array(self.first_erosion)
+        if self.projectile is not None:
+            arrays.update({f"ball.{k}": getattr(self.projectile, k) for k in ("centre", "velocity", "force")})
+        return arrays
+
+    def resume(self, saved: dict):
+        for name in self.STATE:
+            setattr(self, name, saved[name].copy() if saved[name].ndim else saved[name].item())
+        self.totals = {k: float(saved[f"totals.{k}"]) for k in self.totals}
+        self.first_erosion = tuple(saved["first_erosion"].tolist()) if "first_erosion" in saved else None
+        if self.projectile is not None:
+            for k in ("centre", "velocity", "force"):
+                setattr(self.projectile, k, saved[f"ball.{k}"].copy())
+
     # -- diagnostics --------------------------------------------------------------------------------------------
     def kinetic_energy(self) -> float:
         return 0.5 * float(np.sum(self.mass[:, None] * self.v ** 2))

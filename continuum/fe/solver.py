@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from spam.core.guards import require_stable_dt
-from spam.core.result import Result, Schedule, Stepper, run_steps
+from spam.core.result import Result, Schedule, Stepper, deferred_interrupts, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
 from spam.core.solids.plasticity import RULES
 from continuum.fe import forces
@@ -95,6 +95,9 @@ SCHEMA = {
         "snapshots": Key(int, 4, "field snapshots (VTU + npz) besides the first and last", check=non_negative),
         "observations": Key(int, 400, "time-series records over the run", check=positive),
         "render": Key(bool, False, "write a pyvista PNG of the plastic strain with every snapshot"),
+        "checkpoint_minutes": Key(float, 10.0, "full checkpoint (checkpoint.npz, to resume from with `spamcv run "
+                                               "--resume`) at least this often in wall time; Ctrl-C writes one too",
+                                  check=positive),
     },
     "projectile": {
         "present": Key(bool, False, "a rigid disc hits the body"),
@@ -229,7 +232,9 @@ class Probes:
                 "contact_force": float(np.hypot(*ball.force))}
 
 
-def run(scene, out_dir=None, progress=True) -> Result:
+def run(scene, out_dir=None, progress=True, resume: bool = False) -> Result:
+    """Integrate the scene, one record per macro step; `resume`: continue from the checkpoint in `out_dir`, to the
+    same result as the run never stopped (an interrupt waits for the end of its macro step)."""
     body = build_body(scene)
     t_end = scene.time.t_end
     n_steps = scene.output.observations  # one record per macro step; each takes many Courant-limited steps
@@ -256,13 +261,20 @@ def run(scene, out_dir=None, progress=True) -> Result:
             entry["png"] = str(Path("fields") / name)
             render(body, Path(out_dir) / entry["png"], title=f"{scene.name}  t = {body.time:.4g}")
 
-    targets = iter(np.linspace(0.0, t_end, n_steps + 1)[1:])
+    first = 0
+    if resume:
+        first, saved = result.restore(out_dir)
+        body.resume(saved)
+    targets = iter(np.linspace(0.0, t_end, n_steps + 1)[1 + first:])
 
     def advance():
-        body.advance_to(next(targets))
+        with deferred_interrupts():
+            body.advance_to(next(targets))
 
-    stepper = Stepper(advance, observe, body.health, lambda: state_arrays(body), save, clock=lambda: body.time)
-    run_steps(result, stepper, Schedule(n_steps, 1, snapshot_every, progress=progress, label=scene.name))
+    stepper = Stepper(advance, observe, body.health, lambda: state_arrays(body), save, clock=lambda: body.time,
+                      checkpoint=lambda step: result.write_checkpoint(step, body.checkpoint()))
+    run_steps(result, stepper, Schedule(n_steps, 1, snapshot_every, first_step=first, progress=progress,
+                                        checkpoint_seconds=60.0 * scene.output.checkpoint_minutes, label=scene.name))
     result.final = {k: v[-1] for k, v in result.series.items() if k != "step"}
     scale = max(np.max(np.abs(result.array("external_work"))), body.energy0, 1e-300)
     result.final["energy_error_relative"] = float(np.max(np.abs(result.array("energy_error"))) / scale)

@@ -2,6 +2,6 @@
 
 from spam.core.result.provenance import code_version, provenance
 from spam.core.result.result import Result, SimulationError, read_result, scene_name
-from spam.core.result.driver import Schedule, Stepper, run_steps
+from spam.core.result.driver import Schedule, Stepper, deferred_interrupts, run_steps
 
-__all__ = ["Result", "SimulationError", "read_result", "scene_name", "run_steps", "Schedule", "Stepper", "code_version", "provenance"]
+__all__ = ["Result", "SimulationError", "read_result", "scene_name", "run_steps", "deferred_interrupts", "Schedule", "Stepper", "code_version", "provenance"]

@@ -7,6 +7,10 @@ A solver hands the loop a `Stepper` (what one step, one observation, one snapsho
 
 from __future__ import annotations
 
+import contextlib
+import os
+import signal
+import threading
 import time as _time
 from dataclasses import dataclass
 from typing import Callable
@@ -161,3 +165,27 @@ def sigterm_interrupts(signum, frame):
     """The SIGTERM handler of every command: a scheduler's or `kill`'s stop taken like Ctrl-C, so the time loop
     saves the state it reached, its series and its checkpoint."""
     raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def deferred_interrupts():
+    """Ctrl-C and SIGTERM held back until the block ends, then delivered to the handlers they had (Ctrl-C and the
+    commands' SIGTERM raise KeyboardInterrupt): for a solver step made of many updates in place (a
+    finite-element macro step), so that an interrupt saves a consistent state. Outside the main thread, where no
+    handler can be set, the block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    before = {sig: signal.signal(sig, lambda signum, frame: caught.append(signum))
+              for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in before.items():
+            signal.signal(sig, handler)
+    for sig in dict.fromkeys(caught):
+        if callable(before[sig]):
+            before[sig](sig, None)
+        elif before[sig] == signal.SIG_DFL:
+            os.kill(os.getpid(), sig)
