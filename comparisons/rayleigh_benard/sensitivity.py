@@ -132,7 +132,8 @@ def centre_to_wall(vy, x) -> float:
 def spam_sensitivity(N=2500, h_dx=2.523, t_book=900.0, remedy="recommended+shifting", names=None,
                      out=Path("runs/spam-sensitivity"), echo=print) -> list[dict]:
     """SPAM from the grid's steady state with one setting of its scheme changed (`SPAM_VARIANTS`): where its roll
-    centres settle (`centre_to_wall`, the mean over the snapshots of the run's second half; the grid's is 24.649),
+    centres settle (`centre_to_wall`, the mean over the snapshots of the run's second half, `centre_spread` their
+    standard deviation about it, how far the rolls wander; the grid's centres are at 24.649),
     its KE, Nusselt numbers and energy budget; a variant that blows up gets a row saying where and when, and the
     study goes on. Runs are kept in `out`/runs, so a rerun reuses them."""
     from comparisons.rayleigh_benard import H0, grid_reference, spam_on_grid
@@ -175,7 +176,8 @@ def spam_sensitivity(N=2500, h_dx=2.523, t_book=900.0, remedy="recommended+shift
         late = [centre_to_wall(spam_on_grid(ParticleSampler(result.rates, result.snapshot_arrays(i)["y"],
                                                             snap["time"]), grid, scale)[1][mid], gx[mid])
                 for i, snap in enumerate(result.snapshots) if snap["time"] * scale >= 0.5 * t_book]
-        rows.append({"variant": name, "centre_to_wall": float(np.nanmean(late)), "ke_book": row["ke_book"],
+        rows.append({"variant": name, "centre_to_wall": float(np.nanmean(late)), "centre_spread": float(np.nanstd(late)),
+                     "ke_book": row["ke_book"],
                      "ke_field_error": row["ke_field_error"], "velocity_l2": row["velocity_l2"],
                      "velocity_l2_aligned": row["velocity_l2_aligned"], "nusselt_bottom": row["nusselt_bottom"],
                      "nusselt_top": row["nusselt_top"], "budget_residual": row["budget_residual"],

@@ -232,3 +232,17 @@ def test_a_variant_that_blows_up_is_a_row_and_the_study_goes_on(tmp_path, monkey
     assert len(ran) == 2 and [r["variant"] for r in rows] == ["two-pass transport", "as given"]
     assert rows[0]["stopped"] == "spam: temperature -3.1 at particle 2316 at step 1625, t = 325"
     assert "t = 325" in printed[-1]
+
+
+def test_a_spam_variant_row_says_where_the_centres_settle_and_how_far_they_wander(tmp_path, monkeypatch):
+    """A real (tiny) run of `--spam-sensitivity`: N = 450 from the grid's rolls to t = 40. Over so short a run
+    the centres stay within a few book lengths of the grid's 24.649, and their spread over the snapshots of the
+    second half is their standard deviation: positive, and smaller than the distance they could wander."""
+    import comparisons.rayleigh_benard as rb
+    from comparisons.rayleigh_benard.sensitivity import spam_sensitivity
+
+    real_grid = rb.grid_reference
+    monkeypatch.setattr(rb, "grid_reference", lambda sides, nx, **k: real_grid(sides, 50, **k))
+    (row,) = spam_sensitivity(N=450, h_dx=3.0, t_book=40.0, names=["as given"], out=tmp_path, echo=lambda *_: None)
+    assert abs(row["centre_to_wall"] - 24.649) < 3.0
+    assert 0.0 < row["centre_spread"] < 2.0
