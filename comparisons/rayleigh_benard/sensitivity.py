@@ -105,7 +105,6 @@ SPAM_VARIANTS: dict[str, dict] = {
     "kernel-gradient correction": {"effects.pressure.correction": "kernel"},
     "two-pass transport": {"effects.viscosity.form": "gradient", "effects.heat_conduction.form": "gradient"},
     "image pressure from state": {"effects.pressure.images": "state"},
-    "continuity density": {"resolution.density": "continuity"},
     "Wendland C4 kernel": {"resolution.kernel": "wendland_c4"},
 }
 

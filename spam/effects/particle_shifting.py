@@ -97,6 +97,11 @@ class ParticleShifting(Effect):
         if (p.law == "tvf") != (p.background_pressure > 0):
             raise SceneError(f"key 'effects.particle_shifting.background_pressure' = {p.background_pressure!r}: the "
                              f"tvf law needs one > 0, the other laws none (law = {p.law!r})")
+        if scene.resolution.density == "continuity":
+            raise SceneError("key 'resolution.density' = 'continuity' with effect 'particle_shifting': the shift "
+                             "moves particles without correcting their integrated density (no dv . grad rho term), "
+                             "which the Rayleigh-Benard convection turned into a 36 % KE error (README); use "
+                             "'summation', which sums the density at the shifted positions")
         if "sheared" in kinds or "open" in kinds:
             raise SceneError(f"effect 'particle_shifting' pushes particles out through a free surface and is not "
                              f"defined in a sheared box: it needs periodic, mirror, fixed or reflecting boundaries "

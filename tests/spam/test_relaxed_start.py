@@ -62,6 +62,15 @@ def test_the_transport_velocity_needs_its_background_pressure():
         load_scene(fluid(n=8, effects={"pressure": {}, "particle_shifting": {"law": "tvf"}}))
 
 
+def test_shifting_refuses_an_integrated_density_it_would_not_carry():
+    """The shift moves particles without a dv . grad rho correction of an integrated density: at N = 5000 the
+    Rayleigh-Benard rolls lost 36 % of their KE that way (README), so the combination is refused, naming the key."""
+    d = fluid(n=8, effects={"pressure": {}, "particle_shifting": {}})
+    d["resolution"]["density"] = "continuity"
+    with pytest.raises(SceneError, match="'resolution.density' = 'continuity' with effect 'particle_shifting'"):
+        load_scene(d)
+
+
 def test_the_new_remedies_are_scene_settings():
     assert remedy_overrides("relaxed-start", ["pressure"]) == ['initial.lattice="glass"']
     assert remedy_overrides("tvf", ["pressure"])[-1] == "effects.particle_shifting.background_pressure=1.0"
