@@ -5,9 +5,12 @@ pass loops over i in parallel (`prange` over particles, or over chunks of CHUNK 
 writes only row i, so no two threads touch the same memory and the result does not depend on the thread count.
 Arrays for outputs that no listed effect needs are passed with zero length and their branch is skipped.
 
-The passes take their arrays as separate arguments, not packed in tuples: numba 0.68.1 loses the writes of a
+The arrays a pass writes are separate arguments, never packed in tuples: numba 0.68.1 loses the writes of a
 `prange` loop to an array unpacked from a tuple argument (`acc, e = out` then `e[i] += 1.0` leaves `e`
 unchanged; measured while trying the packed form, and it silently dropped the difference pressure's work).
+Read-only inputs may come in tuples (fields, the neighbour table, the geometry of `Evaluation.geometry`), unpacked
+once at the top of the kernel: the inlined per-pair helpers take plain arrays, since unpacking a tuple of arrays
+inside the pair loop costs reference counting on every pair (30% of `forces`, measured).
 `spam/rates.py` gathers the arguments from the effects' ForceTerms and PairForm (spam/effects/base.py).
 """
 
@@ -87,117 +90,129 @@ def gradients(x, v, T, rho, mass, nb, count, kind, norm, h, periodic, length, sh
                 rho_dot[i] = rdot
 
 
+@numba.njit(cache=True, inline="always")
+def _artificial_viscosity(i, j, v, mass, rho, sound, coefficients, stream, dx, dw_r):
+    """2 DeltaP_ij / rho_ij^2 of the pair artificial viscosity [book 3.13], coefficients = (linear, quadratic, h),
+    for an approaching pair (zero otherwise); `stream` is the stream velocity difference of a sheared box."""
+    av_linear, av_quadratic, h = coefficients
+    vr = 0.0
+    for a in range(dx.size):  # (v_i - v_j) . r_ij
+        dva = v[i, a] - v[j, a]
+        if a == 0 and dx.size > 1:
+            dva += stream
+        vr += dva * dx[a]
+    if vr >= 0.0:
+        return 0.0
+    m_ij = 0.5 * (mass[i] + mass[j])
+    rho_ij = 0.5 * (rho[i] + rho[j])
+    c_ij = 0.5 * (sound[i] + sound[j])
+    u = vr * dw_r
+    dP = av_linear * m_ij * h * c_ij * u + av_quadratic * m_ij * m_ij * h * h / rho_ij * u * u
+    return 2.0 * dP / (rho_ij * rho_ij)
+
+
+@numba.njit(cache=True, inline="always")
+def _pair_acceleration(i, j, mass, s_tensor, s_pair, grad, pair):
+    """pair = m_j [s_pair I + (sigma/rho^2)_i + (sigma/rho^2)_j] . grad_i w_ij (the tensor when it has rows)."""
+    dim = grad.size
+    for a in range(dim):
+        t = s_pair * grad[a]
+        if s_tensor.size > 0:
+            for b in range(dim):
+                t += (s_tensor[i, a, b] + s_tensor[j, a, b]) * grad[b]
+        pair[a] = mass[j] * t
+
+
+@numba.njit(cache=True, inline="always")
+def _pair_energy_rate(edot, i, j, v, mass, s_tensor, q, stream, grad, s_pair):
+    """edot plus the pair's 1/2 m_j [s_pair I + (sigma/rho^2)_i + (sigma/rho^2)_j] : (v_j - v_i) grad_i w_ij (less
+    the stream velocity difference of a sheared box) and, with a heat flux, - m_j [(Q/rho^2)_i + (Q/rho^2)_j] .
+    grad_i w_ij."""
+    dim = grad.size
+    work = 0.0
+    for a in range(dim):
+        dva = v[j, a] - v[i, a]
+        if a == 0 and dim > 1:
+            dva -= stream
+        if s_tensor.size > 0:
+            for b in range(dim):
+                work += (s_tensor[i, a, b] + s_tensor[j, a, b]) * dva * grad[b]
+        work += s_pair * dva * grad[a]
+    edot += 0.5 * mass[j] * work
+    if q.size > 0:
+        for a in range(dim):
+            edot -= mass[j] * (q[i, a] + q[j, a]) * grad[a]
+    return edot
+
+
+@numba.njit(cache=True, inline="always")
+def _core_repulsion(r2, dx, core_eps, core_sigma, m_i, pair):
+    """Add to the pair acceleration the repulsion of the core potential eps (1 - r^2/sigma^2)^4 [book 3.14];
+    return half the pair's core energy."""
+    sig2 = core_sigma * core_sigma
+    u = 1.0 - r2 / sig2
+    f = 8.0 * core_eps / sig2 * u * u * u / m_i
+    for a in range(dx.size):
+        pair[a] += f * dx[a]
+    return 0.5 * core_eps * u * u * u * u
+
+
 @numba.njit(cache=True, parallel=True)
-def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h, periodic, length,
-           shear_rate, av_linear, av_quadratic, core_eps, core_sigma, is_ghost_mirror, art_R, art_n, art_w,
-           acc, e_dot, core_energy, mirror_energy, virial):
-    """Motion and energy equations [book 3.9]:
+def forces(fields, table, geometry, shear_rate, terms, acc, e_dot, core_energy, mirror_energy, virial):
+    """Motion and energy equations [book 3.9], fields = (x, v, mass, rho, s_iso, s_tensor, q, sound):
 
     dv_i/dt = sum_j m_j [(sigma/rho^2)_i + (sigma/rho^2)_j] . grad_i w_ij                      (sigma = -P)
     de_i/dt = 1/2 sum_j m_j [(sigma/rho^2)_i + (sigma/rho^2)_j] : (v_j - v_i) grad_i w_ij
               - sum_j m_j [(Q/rho^2)_i + (Q/rho^2)_j] . grad_i w_ij
 
-    `s_iso` carries -P/rho^2 when the stress is isotropic, `s_tensor` the full sigma/rho^2 otherwise (one of
-    them has zero length). Pair artificial viscosity [book 3.13] adds -2 DeltaP_ij/rho_ij^2 for approaching
-    pairs; the core potential eps (1 - r^2/sigma^2)^4 [book 3.14] adds its repulsion. Per-particle core
-    energies (half of each pair, images split out) and the pair virial 1/2 sum_j r_ij (x) F_ij (for the
-    pressure tensor P V = sum m v v + virial) are accumulated when their arrays are non-empty. Monaghan's
-    artificial stress (2000; cited in book 8.3) adds -(R_i + R_j) (w_ij / w(dp))^n to the pair stress, with
-    R_i = epsilon |P_i| / rho_i^2 where P_i < 0 (`art_R`, zero length when off; art_w = w(dp)).
-    """
+    s_iso = -P/rho^2 for an isotropic stress, s_tensor = sigma/rho^2 otherwise (the other has zero length). `terms`
+    add the pair artificial viscosity, Monaghan's artificial stress -(R_i + R_j) (w_ij / w(dp))^n (2000; book 8.3;
+    R_i = epsilon |P_i| / rho_i^2 where P_i < 0, art_w = w(dp)) and the core potential; core energies (half of
+    each pair, images apart) and the virial 1/2 sum_j r_ij (x) F_ij (P V = sum m v v + virial) where asked for."""
+    x, v, mass, rho, s_iso, s_tensor, q, sound = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
+    av_linear, av_quadratic, core_eps, core_sigma, is_ghost_mirror, art_R, art_n, art_w = terms
     n, dim = acc.shape
-    tensor = s_tensor.size > 0
-    iso = s_iso.size > 0
-    heat = q.size > 0
-    energy = e_dot.size > 0
-    pair_av = av_linear != 0.0 or av_quadratic != 0.0
-    core = core_eps != 0.0
-    want_core_energy = core_energy.size > 0
-    want_virial = virial.size > 0
-    art = art_R.size > 0
-    if dim == 2 and iso and not (tensor or pair_av or core or want_core_energy or want_virial or art):
-        _isotropic_forces_2d(x, v, mass, s_iso, q, nb, count, kind, norm, h, periodic, length, shear_rate, acc, e_dot)
+    iso, pair_av, art, core = s_iso.size > 0, av_linear != 0.0 or av_quadratic != 0.0, art_R.size > 0, core_eps != 0.0
+    energy, want_core_energy, want_virial = e_dot.size > 0, core_energy.size > 0, virial.size > 0
+    if dim == 2 and iso and not (s_tensor.size > 0 or pair_av or core or want_core_energy or want_virial or art):
+        _isotropic_forces_2d(fields, table, geometry, shear_rate, acc, e_dot)
         return
-    n_real = n
-    sig2 = core_sigma * core_sigma
+    virial[:] = 0.0
     for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
-        dx = np.empty(dim)
-        grad = np.empty(dim)
-        pair = np.empty(dim)
-        a_i = np.empty(dim)
+        dx, grad, pair, a_i = np.empty(dim), np.empty(dim), np.empty(dim), np.empty(dim)
         for i in range(chunk * CHUNK, min(n, (chunk + 1) * CHUNK)):
             a_i[:] = 0.0
-            if want_virial:
-                virial[i, :, :] = 0.0
-            edot = 0.0
-            ecore = 0.0
-            emirror = 0.0
+            edot, ecore, emirror = 0.0, 0.0, 0.0
             for k in range(count[i]):
                 j = nb[i, k]
                 r2 = pair_vector(x, i, j, dim, periodic, length, dx)
-                r = np.sqrt(r2)
-                w, dw_r, _ = kernel(kind, norm, h, r)
+                w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
                 for a in range(dim):
                     grad[a] = dw_r * dx[a]
-                # velocity difference v_j - v_i (stream velocity added in a sheared box)
-                s_pair = 0.0
-                if iso:
-                    s_pair = s_iso[i] + s_iso[j]
+                stream = shear_rate * dx[1] if dim > 1 else 0.0
+                s_pair = s_iso[i] + s_iso[j] if iso else 0.0
                 if pair_av:
-                    vr = 0.0
-                    for a in range(dim):
-                        dva = v[i, a] - v[j, a]
-                        if a == 0 and dim > 1:
-                            dva += shear_rate * dx[1]
-                        vr += dva * dx[a]
-                    if vr < 0.0:
-                        m_ij = 0.5 * (mass[i] + mass[j])
-                        rho_ij = 0.5 * (rho[i] + rho[j])
-                        c_ij = 0.5 * (sound[i] + sound[j])
-                        u = vr * dw_r
-                        dP = av_linear * m_ij * h * c_ij * u + av_quadratic * m_ij * m_ij * h * h / rho_ij * u * u
-                        s_pair -= 2.0 * dP / (rho_ij * rho_ij)
+                    s_pair -= _artificial_viscosity(i, j, v, mass, rho, sound, (av_linear, av_quadratic, h), stream,
+                                                    dx, dw_r)
                 if art:
                     s_pair -= (art_R[i] + art_R[j]) * (w / art_w) ** art_n
-                for a in range(dim):
-                    t = s_pair * grad[a]
-                    if tensor:
-                        for b in range(dim):
-                            t += (s_tensor[i, a, b] + s_tensor[j, a, b]) * grad[b]
-                    pair[a] = mass[j] * t
+                _pair_acceleration(i, j, mass, s_tensor, s_pair, grad, pair)
                 if energy:
-                    work = 0.0
-                    for a in range(dim):
-                        dva = v[j, a] - v[i, a]
-                        if a == 0 and dim > 1:
-                            dva -= shear_rate * dx[1]
-                        if tensor:
-                            for b in range(dim):
-                                work += (s_tensor[i, a, b] + s_tensor[j, a, b]) * dva * grad[b]
-                        work += s_pair * dva * grad[a]
-                    edot += 0.5 * mass[j] * work
-                    if heat:
-                        for a in range(dim):
-                            edot -= mass[j] * (q[i, a] + q[j, a]) * grad[a]
-                if core and r2 < sig2:
-                    u = 1.0 - r2 / sig2
-                    f = 8.0 * core_eps / sig2 * u * u * u / mass[i]
-                    for a in range(dim):
-                        pair[a] += f * dx[a]
-                    if want_core_energy:
-                        half = 0.5 * core_eps * u * u * u * u
-                        if j >= n_real and is_ghost_mirror[j - n_real]:
-                            emirror += half
-                        else:
-                            ecore += half
+                    edot = _pair_energy_rate(edot, i, j, v, mass, s_tensor, q, stream, grad, s_pair)
+                if core and r2 < core_sigma * core_sigma:
+                    half = _core_repulsion(r2, dx, core_eps, core_sigma, mass[i], pair)
+                    if want_core_energy and j >= n and is_ghost_mirror[j - n]:
+                        emirror += half
+                    elif want_core_energy:
+                        ecore += half
                 for a in range(dim):
                     a_i[a] += pair[a]
-                if want_virial:
-                    for a in range(dim):
+                    if want_virial:
                         for b in range(dim):
                             virial[i, a, b] += 0.5 * mass[i] * dx[a] * pair[b]
-            for a in range(dim):
-                acc[i, a] = a_i[a]
+            acc[i, :] = a_i
             if energy:
                 e_dot[i] = edot
             if want_core_energy:
@@ -206,10 +221,13 @@ def forces(x, v, mass, rho, s_iso, s_tensor, q, sound, nb, count, kind, norm, h,
 
 
 @numba.njit(cache=True, parallel=True)
-def _isotropic_forces_2d(x, v, mass, s_iso, q, nb, count, kind, norm, h, periodic, length, shear_rate, acc, e_dot):
+def _isotropic_forces_2d(fields, table, geometry, shear_rate, acc, e_dot):
     """`forces` for the commonest case, specialised: 2D, isotropic stress s = -P/rho^2, optional heat flux q,
     nothing else. Same operations in the same order as the general loop, so the results are identical to the
     bit; written with scalars so that the compiler keeps the pair vectors in registers (3x faster)."""
+    x, v, mass, rho, s_iso, s_tensor, q, sound = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n = acc.shape[0]
     heat = q.size > 0
     energy = e_dot.size > 0

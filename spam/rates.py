@@ -245,8 +245,8 @@ class Rates:
         ev.acc = np.empty((N, D))
         ev.e_dot = np.empty(N) if m.evolves_energy else EMPTY1
         ev.virial = np.empty((N, D, D)) if ev.with_energies or "virial" in self.needs else EMPTY3
-        passes.forces(ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound, ev.nb, ev.count,
-                      *ev.geometry, self.shear_rate, *terms.packed(ev.ghost_mirror),
+        passes.forces((ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound), (ev.nb, ev.count),
+                      ev.geometry, self.shear_rate, terms.packed(ev.ghost_mirror),
                       ev.acc, ev.e_dot, terms.core_energy, terms.mirror_energy, ev.virial)
         self.calls["forces"] += 1
         account = ev.source is not None

@@ -50,9 +50,9 @@ def _spam(y, lower, length):
     s_iso = -(rho * e) / (rho * rho)  # 2D ideal gas, P = rho e
     acc, e_dot = np.empty((len(x), 2)), np.empty(len(x))
     z1, z2, z3 = np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0, 0))
-    passes.forces(x, np.ascontiguousarray(y[:, 2:4]), mass, rho, s_iso, z3, z2, np.ones(len(x)), nb, count, LUCY,
-                  norm, H, periodic, length, 0.0, 0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), z1, 4.0, 1.0,
-                  acc, e_dot, z1, z1, z3)
+    passes.forces((x, np.ascontiguousarray(y[:, 2:4]), mass, rho, s_iso, z3, z2, np.ones(len(x))), (nb, count),
+                  (LUCY, norm, H, periodic, length), 0.0,
+                  (0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), z1, 4.0, 1.0), acc, e_dot, z1, z1, z3)
     return x, nb, count, rho, acc, e_dot
 
 

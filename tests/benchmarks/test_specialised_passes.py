@@ -36,8 +36,9 @@ def test_isotropic_2d_loop_equals_general_loop(kernel, heat, shear_rate):
 
     def forces(virial):  # asking for the virial takes the general loop; its absence the specialised one
         acc, e_dot = np.empty((n, 2)), np.empty(n)
-        passes.forces(x, v, mass, rho, s_iso, z3, q, np.ones(n), nb, count, kind, norm, H, periodic, L, shear_rate,
-                      0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), z1, 4.0, 1.0, acc, e_dot, z1, z1, virial)
+        passes.forces((x, v, mass, rho, s_iso, z3, q, np.ones(n)), (nb, count), (kind, norm, H, periodic, L),
+                      shear_rate, (0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), z1, 4.0, 1.0), acc, e_dot, z1, z1,
+                      virial)
         return acc, e_dot
 
     acc_fast, e_dot_fast = forces(z3)

@@ -61,8 +61,8 @@ def test_difference_pressure_feels_no_uniform_pressure_on_a_disordered_arrangeme
     P = np.full(rho.size, 1.0)
     e0, e1 = np.zeros(0), np.zeros((0, 0))
     a_symmetric, e_symmetric = np.empty_like(v), np.empty(rho.size)
-    passes.forces(x, v, m, rho, -P / rho**2, np.zeros((0, 0, 0)), e1, f["sound"], nb, count, *args, 0.0, 0.0, 0.0,
-                  0.0, 1.0, np.zeros(0, dtype=np.bool_), e0, 4.0, 1.0, a_symmetric, e_symmetric, e0, e0,
+    passes.forces((x, v, m, rho, -P / rho**2, np.zeros((0, 0, 0)), e1, f["sound"]), (nb, count), args, 0.0,
+                  (0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), e0, 4.0, 1.0), a_symmetric, e_symmetric, e0, e0,
                   np.zeros((0, 0, 0)))
     a_difference, e_difference = np.zeros_like(v), np.zeros(rho.size)
     pair_forms(x, v, e0, m, rho, P, np.zeros((0, 0, 0)), False, e0, e0, e0, nb, count, *args, 0.0,
