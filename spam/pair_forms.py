@@ -48,26 +48,79 @@ from spam.kernels import kernel
 from spam.neighbours import pair_vector
 
 
+@numba.njit(cache=True, inline="always")
+def _corrected_gradient(i, correction, dw_r, dx, g):
+    """g = grad_i w_ij, or L_i grad_i w_ij where `correction` has rows (spam/gradient_correction.py)."""
+    dim = dx.size
+    if correction.size > 0:
+        for a in range(dim):
+            g[a] = 0.0
+            for b in range(dim):
+                g[a] += correction[i, a, b] * dw_r * dx[b]
+    else:
+        for a in range(dim):
+            g[a] = dw_r * dx[a]
+
+
+@numba.njit(cache=True, inline="always")
+def _difference_pressure(i, j, v, mass, rho, P, conservative, dv, g, a_ij):
+    """Add the difference pressure force -(m_j / rho_i rho_j) (P_j - P_i) g to a_ij; return the velocity factor of
+    its work, v_ij . g (Galilean-invariant) or -(v_i + v_j) . g (`conservative`, the force's adjoint)."""
+    dP = P[j] - P[i]
+    work = 0.0
+    for a in range(g.size):
+        a_ij[a] -= mass[j] / (rho[i] * rho[j]) * dP * g[a]
+        work += (-(v[i, a] + v[j, a]) if conservative else dv[a]) * g[a]
+    return work
+
+
+@numba.njit(cache=True, inline="always")
+def _pair_viscosity(i, j, shear_coeff, normal_coeff, f, r2, dx, dv, a_ij):
+    """Add the pair viscous force f [A_ij v_ij + B_ij (e_ij . v_ij) e_ij] to a_ij (f = (m_j / rho_i rho_j) (w'/r)_ij);
+    return the heating it is due, 1/2 f [A_ij |v_ij|^2 + B_ij (e_ij . v_ij)^2]."""
+    A = 0.5 * (shear_coeff[i] + shear_coeff[j])
+    B = 0.5 * (normal_coeff[i] + normal_coeff[j])
+    r = np.sqrt(r2)
+    ev = 0.0
+    vv = 0.0
+    for a in range(dx.size):
+        ev += dx[a] * dv[a]
+        vv += dv[a] * dv[a]
+    ev /= r
+    for a in range(dx.size):
+        a_ij[a] += f * (A * dv[a] + B * ev * dx[a] / r)
+    return 0.5 * f * (A * vv + B * ev * ev)
+
+
+@numba.njit(cache=True, inline="always")
+def _boundary_exchange(i, c, v, m_i, mech, q, a_ij, boundary_heat, boundary_work):
+    """Add to the energy boundary class c passes to particle i through one pair: heat m_i q and work
+    m_i (v_i . a_ij + mech) [book 5.10 energy budget]."""
+    power = mech
+    for a in range(a_ij.size):
+        power += v[i, a] * a_ij[a]
+    boundary_work[i, c] += m_i * power
+    boundary_heat[i, c] += m_i * q
+
+
 @numba.njit(cache=True, parallel=True)
-def pair_forms(x, v, T, mass, rho, P, correction, conservative, shear_coeff, normal_coeff, kappa, nb, count, kind,
-               norm, h, periodic, length, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
-    """Add the listed pair forms to acc and, where e_dot has rows, to the energy rate: the difference pressure
-    force and its work (P has zero length when off; where `correction` has rows, with the corrected kernel
-    gradients L_i grad_i w_ij of spam/gradient_correction.py; `conservative`, the work that is the adjoint of the
-    force instead of the Galilean-invariant one), the pair viscosity and its heating (shear_coeff = A_i,
-    normal_coeff = B_i per point, pair means taken; zero length when off), the pair conduction (kappa; T the
-    temperature). A sheared box adds the stream velocity difference.
+def pair_forms(fields, form, table, geometry, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
+    """Add the listed pair forms to acc and, where e_dot has rows, to the energy rate; fields = (x, v, T, mass, rho),
+    form = (P, correction, conservative, shear_coeff, normal_coeff, kappa) (PairForm.packed): the difference
+    pressure force and its work (`_difference_pressure`; P has zero length when off), the pair viscosity and its
+    heating (shear_coeff = A_i, normal_coeff = B_i per point, pair means taken; zero length when off), the pair
+    conduction (kappa; T the temperature). A sheared box adds the stream velocity difference.
 
     Where boundary_heat has rows, also the energy the boundary points j of class source[j] >= 0 pass to each
     moving particle i (source[i] < 0), as `passes.boundary_exchange` does for the book's forms [book 5.10
     energy budget]: heat m_i (de_i/dt)_conduction and work m_i [v_i . (dv_i/dt) + (de_i/dt)_mechanical]."""
+    x, v, T, mass, rho = fields
+    P, correction, conservative, shear_coeff, normal_coeff, kappa = form
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n, dim = acc.shape
-    energy = e_dot.size > 0
-    heat = kappa.size > 0
-    viscous = shear_coeff.size > 0
-    pressure = P.size > 0
-    corrected = correction.size > 0
-    account = boundary_heat.size > 0
+    energy, heat, viscous, pressure = e_dot.size > 0, kappa.size > 0, shear_coeff.size > 0, P.size > 0
+    corrected, account = correction.size > 0, boundary_heat.size > 0
     for i in numba.prange(n):
         dx = np.empty(dim)
         dv = np.empty(dim)
@@ -93,46 +146,20 @@ def pair_forms(x, v, T, mass, rho, P, correction, conservative, shear_coeff, nor
             mech = 0.0
             q = 0.0
             if pressure:
-                for a in range(dim):  # grad_i w_ij, or L_i grad_i w_ij
-                    if corrected:
-                        g[a] = 0.0
-                        for b in range(dim):
-                            g[a] += correction[i, a, b] * dw_r * dx[b]
-                    else:
-                        g[a] = dw_r * dx[a]
-                dP = P[j] - P[i]
-                work = 0.0
-                for a in range(dim):
-                    a_ij[a] -= mass[j] / (rho[i] * rho[j]) * dP * g[a]
-                    work += (-(v[i, a] + v[j, a]) if conservative else dv[a]) * g[a]
-                if corrected or conservative:  # -(P_i / rho_i) times the divergence sum_j V_j (...) . g
-                    mech += P[i] / rho[i] * mass[j] / rho[j] * work
-                else:
-                    mech += P[i] / (rho[i] * rho[i]) * mass[j] * work
+                _corrected_gradient(i, correction, dw_r, dx, g)
+                work = _difference_pressure(i, j, v, mass, rho, P, conservative, dv, g, a_ij)
+                # (P_i / rho_i^2) m_j work, or -(P_i / rho_i) times the divergence sum_j V_j (...) . g
+                mech += (P[i] / rho[i] * mass[j] / rho[j] if corrected or conservative else
+                         P[i] / (rho[i] * rho[i]) * mass[j]) * work
             if viscous:
-                A = 0.5 * (shear_coeff[i] + shear_coeff[j])
-                B = 0.5 * (normal_coeff[i] + normal_coeff[j])
-                r = np.sqrt(r2)
-                ev = 0.0
-                vv = 0.0
-                for a in range(dim):
-                    ev += dx[a] * dv[a]
-                    vv += dv[a] * dv[a]
-                ev /= r
-                for a in range(dim):
-                    a_ij[a] += f * (A * dv[a] + B * ev * dx[a] / r)
-                mech -= 0.5 * f * (A * vv + B * ev * ev)
+                mech -= _pair_viscosity(i, j, shear_coeff, normal_coeff, f, r2, dx, dv, a_ij)
             if heat:
                 q = f * (kappa[i] + kappa[j]) * (T[i] - T[j])
             for a in range(dim):
                 a_i[a] += a_ij[a]
             edot += mech + q
             if account and source[i] < 0 and source[j] >= 0:
-                power = mech
-                for a in range(dim):
-                    power += v[i, a] * a_ij[a]
-                boundary_work[i, source[j]] += mass[i] * power
-                boundary_heat[i, source[j]] += mass[i] * q
+                _boundary_exchange(i, source[j], v, mass[i], mech, q, a_ij, boundary_heat, boundary_work)
         for a in range(dim):
             acc[i, a] += a_i[a]
         if energy:

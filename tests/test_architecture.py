@@ -64,7 +64,7 @@ def test_nothing_below_the_command_line_imports_it(folder):
 #: test below shows it), and the long ones fuse their pair terms into one loop for speed. The list may only shrink:
 #: a new function over a limit, or one of these grown, fails.
 KERNELS_OVER_LIMITS = {
-    "spam/pair_forms.py:pair_forms": (24, 88), "spam/md.py:pair_forces": (18, 0),
+    "spam/md.py:pair_forces": (18, 0),
     "continuum/fd/rates.py:zone_pass": (18, 77), "spam/passes.py:gradients": (17, 0),
     "continuum/fe/forces.py:element_forces": (17, 137), "spam/passes.py:boundary_exchange": (16, 0),
     "spam/effects/particle_shifting.py:concentration_gradient": (15, 0),
