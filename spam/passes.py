@@ -259,10 +259,10 @@ def _isotropic_forces_2d(fields, table, geometry, shear_rate, acc, e_dot):
 
 
 @numba.njit(cache=True, parallel=True)
-def boundary_exchange(x, v, mass, s_iso, s_tensor, q, nb, count, kind, norm, h, periodic, length, source,
-                      heat, work):
+def boundary_exchange(fields, table, geometry, source, heat, work):
     """Energy that boundary points (mirror images, fixed wall particles) pass to the moving particles, per
-    boundary class c = source[j] >= 0 (source[j] < 0: an ordinary particle) [book 5.10 energy budget]:
+    boundary class c = source[j] >= 0 (source[j] < 0: an ordinary particle) [book 5.10 energy budget],
+    fields = (x, v, mass, s_iso, s_tensor, q):
 
     heat[i, c] = -m_i sum_{j in c} m_j [(Q/rho^2)_i + (Q/rho^2)_j] . grad_i w_ij
     work[i, c] =  m_i sum_{j in c} m_j [v_i . (sigma_i/rho_i^2 + sigma_j/rho_j^2) . grad_i w_ij
@@ -272,6 +272,9 @@ def boundary_exchange(x, v, mass, s_iso, s_tensor, q, nb, count, kind, norm, h, 
     changes by the sum over classes of heat + work (plus the work of body forces). Stress and heat flux only:
     the pair artificial viscosity and the core potential are not boundary terms of any shipped scene.
     """
+    x, v, mass, s_iso, s_tensor, q = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n, n_class = heat.shape
     dim = x.shape[1]
     tensor = s_tensor.size > 0

@@ -283,8 +283,8 @@ class Rates:
                "v": ev.v, "count": ev.count}
         if ev.with_energies and self.walled:
             heat, work = np.empty((N, 2 * self.D)), np.empty((N, 2 * self.D))
-            passes.boundary_exchange(ev.X, ev.v_all, ev.mass, ev.s_iso, ev.s_tensor, ev.q, ev.nb, ev.count,
-                                     *ev.geometry, ev.source, heat, work)
+            passes.boundary_exchange((ev.X, ev.v_all, ev.mass, ev.s_iso, ev.s_tensor, ev.q), (ev.nb, ev.count),
+                                     ev.geometry, ev.source, heat, work)
             out["boundary_heat"], out["boundary_work"] = heat.sum(axis=0), work.sum(axis=0)
             if ev.pair_heat.size:  # the boundary terms of the pair forms
                 out["boundary_heat"] = out["boundary_heat"] + ev.pair_heat.sum(axis=0)
