@@ -141,6 +141,30 @@ class Boundaries:
             acc[:, 0] -= self.shear_rate * v[:, 1]
 
 
+@numba.njit(cache=True, inline="always")
+def _reflected_along(used, axes, g, a):
+    """Whether ghost g was already reflected in a wall of axis a."""
+    for u in range(axes.size):
+        if used[g, u] and axes[u] == a:
+            return True
+    return False
+
+
+@numba.njit(cache=True, inline="always")
+def _image_exists(gx, twin, g, a, x_a, first, n):
+    """Whether ghosts first..n-1 hold ghost g's point with coordinate a set to x_a: the same corner image
+    reached through the walls in the other order."""
+    for k in range(first, n):
+        if twin[k] == twin[g]:
+            same = True
+            for b in range(gx.shape[1]):
+                if gx[k, b] != (x_a if b == a else gx[g, b]):
+                    same = False
+            if same:
+                return True
+    return False
+
+
 @numba.njit(cache=True)
 def _mirror_ghosts(x, n_real, h, axes, positions, signs, v_scales, v_shifts, T_scales, T_shifts):
     """Images of points within h of each wall, then images of those images in the other walls (corners)."""
@@ -181,22 +205,9 @@ def _mirror_ghosts(x, n_real, h, axes, positions, signs, v_scales, v_shifts, T_s
         for g in range(start, stop):
             for w in range(nw):
                 a = axes[w]
-                skip = False
-                for u in range(nw):
-                    if used[g, u] and axes[u] == a:
-                        skip = True
-                if skip or abs(gx[g, a] - positions[w]) >= h:
+                if _reflected_along(used, axes, g, a) or abs(gx[g, a] - positions[w]) >= h:
                     continue
-                duplicate = False  # the same corner image reached through the walls in the other order
-                for k in range(stop, n):
-                    if twin[k] == twin[g]:
-                        same = True
-                        for b in range(dim):
-                            if gx[k, b] != (2.0 * positions[w] - gx[g, a] if b == a else gx[g, b]):
-                                same = False
-                        if same:
-                            duplicate = True
-                if duplicate:
+                if _image_exists(gx, twin, g, a, 2.0 * positions[w] - gx[g, a], stop, n):
                     continue
                 if n == cap:
                     return gx[:0], twin[:0], sign[:0], vs[:0], vb[:0], ts[:0], tb[:0], False

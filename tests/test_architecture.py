@@ -73,7 +73,6 @@ KERNELS_OVER_LIMITS = {
     "continuum/fd/rates.py:node_pass": (13, 0), "spam/passes.py:torque_correction": (12, 0),
     "spam/passes.py:pair_torques": (12, 0), "spam/gradient_correction.py:kernel_moments": (12, 0),
     "spam/effects/inflow_outflow.py:convey": (12, 0), "spam/density_potentials.py:density_derivatives": (11, 0),
-    "spam/boundaries.py:_mirror_ghosts": (0, 73),
 }
 
 
