@@ -245,8 +245,8 @@ class Rates:
         ev.acc = np.empty((N, D))
         ev.e_dot = np.empty(N) if m.evolves_energy else EMPTY1
         ev.virial = np.empty((N, D, D)) if ev.with_energies or "virial" in self.needs else EMPTY3
-        passes.forces(ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound, ev.nb, ev.count,
-                      *ev.geometry, self.shear_rate, *terms.packed(ev.ghost_mirror),
+        passes.forces((ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound), (ev.nb, ev.count),
+                      ev.geometry, self.shear_rate, terms.packed(ev.ghost_mirror),
                       ev.acc, ev.e_dot, terms.core_energy, terms.mirror_energy, ev.virial)
         self.calls["forces"] += 1
         account = ev.source is not None
@@ -254,8 +254,8 @@ class Rates:
             ev.pair_form.active else (EMPTY2, EMPTY2)
         if ev.pair_form.active:
             source = ev.source if account else EMPTY1.astype(np.int64)
-            pair_forms(ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all, *ev.pair_form.packed(), ev.nb, ev.count,
-                       *ev.geometry, self.shear_rate, source, ev.acc, ev.e_dot, ev.pair_heat, ev.pair_work)
+            pair_forms((ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all), ev.pair_form.packed(), (ev.nb, ev.count),
+                       ev.geometry, self.shear_rate, source, ev.acc, ev.e_dot, ev.pair_heat, ev.pair_work)
             self.calls["pair_forms"] += 1
 
     def _rates(self, ev):
@@ -283,8 +283,8 @@ class Rates:
                "v": ev.v, "count": ev.count}
         if ev.with_energies and self.walled:
             heat, work = np.empty((N, 2 * self.D)), np.empty((N, 2 * self.D))
-            passes.boundary_exchange(ev.X, ev.v_all, ev.mass, ev.s_iso, ev.s_tensor, ev.q, ev.nb, ev.count,
-                                     *ev.geometry, ev.source, heat, work)
+            passes.boundary_exchange((ev.X, ev.v_all, ev.mass, ev.s_iso, ev.s_tensor, ev.q), (ev.nb, ev.count),
+                                     ev.geometry, ev.source, heat, work)
             out["boundary_heat"], out["boundary_work"] = heat.sum(axis=0), work.sum(axis=0)
             if ev.pair_heat.size:  # the boundary terms of the pair forms
                 out["boundary_heat"] = out["boundary_heat"] + ev.pair_heat.sum(axis=0)
