@@ -47,16 +47,12 @@ from comparisons.rayleigh_benard.sensitivity import SPAM_VARIANTS, grid_relaxati
     spam_sensitivity
 
 
-#: where the wall-region transport rates are measured: the band a wall's images reach (within h of it, more
-#: than 2 h from every other wall), against the interior (more than 2 h from every wall)
-TRANSPORT_REGIONS = ("interior", "floor", "ceiling", "sides")
-
-
 def transport_rates(scene, y: np.ndarray, effect: str) -> dict[str, float]:
     """The rate of a smooth mode f under `effect` alone (viscosity or heat_conduction; every other listed effect
     off) on the arrangement `y`, in units of its continuum rate coefficient (lap f + grad ln rho . grad f) [book
-    2.5: eta = rho nu, kappa = rho c_v D_T; grad ln rho fitted locally over each particle's neighbours], per
-    region of TRANSPORT_REGIONS (NaN where a region has no particles, as the sides of a periodic box), with
+    2.5: eta = rho nu, kappa = rho c_v D_T; grad ln rho fitted locally over each particle's neighbours], in the
+    interior (more than 2 h from every wall) and in the band each wall's images reach (floor, ceiling, sides:
+    within h of the wall, more than 2 h from the others; NaN where a box has no such wall), with
     `scatter`: the RMS of the interior rates about the fitted one, over the RMS of the exact rate (the
     operator's particle-scale error).
 
