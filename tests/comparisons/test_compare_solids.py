@@ -65,7 +65,9 @@ def test_particle_tension_approaches_the_finite_elements(tension):
     fe, spam = _rows(tension)
     assert spam[1.0]["curve_difference"] < spam[2.0]["curve_difference"]
     assert abs(spam[1.0]["yield_strain_diff"]) < abs(spam[2.0]["yield_strain_diff"])
-    assert fe["max_stress"] == pytest.approx(0.025, rel=0.25)
+    # the centre's axial stress reaches the flow stress and peaks above it (measured 0.0299 = 1.20 Y; why it
+    # peaks that high, the neck's triaxial tension or the loading rate, is not measured here)
+    assert 0.025 <= fe["max_stress"] < 1.25 * 0.025
 
 
 def test_outputs_carry_every_row_with_resolution_and_cost(tension, penetration):
