@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import inspect
 import os
 import signal
 import sys
@@ -63,7 +64,7 @@ def resumed_run(args):
     """(scene, out, Staged) of `spamcv run --resume DIR`: the scene recorded in the checkpointed run, at its thread
     count unless --threads says otherwise (the same count continues bit for bit)."""
     from comparisons.outputs import resumable
-    from comparisons.solvers import load_scene
+    from comparisons.solvers import load_scene, solver_module
     from spam.core.result import read_result
 
     if args.scene or args.set or args.out or args.overwrite:
@@ -76,7 +77,7 @@ def resumed_run(args):
         raise OptionError(f"option --resume = {args.resume!r}: {exc}") from None
     run = read_result(folder)
     scene = load_scene(run["provenance"]["scene"]["scene"])
-    if scene.solver not in ("spam", "md", "fd", "fe"):
+    if "resume" not in inspect.signature(solver_module(scene.solver).run).parameters:
         raise OptionError(f"option --resume: solver {scene.solver!r} writes no checkpoints")
     import numba
 

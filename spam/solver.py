@@ -12,7 +12,7 @@ from spam import eos, lyapunov, viscosity
 from spam.boundaries import AXES, KINDS, TEMPERATURE_RULES, VELOCITY_RULES, check_boundaries
 from spam.core.initial_fields import ROLLS
 from spam.core.result import Result, Schedule, Stepper, run_steps
-from spam.core.scene.schema import Key, SceneError, Table, non_negative, positive, scene_meta
+from spam.core.scene.schema import Key, SceneError, Table, checkpoint_minutes, non_negative, positive, scene_meta
 from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import check_effects, effect_schemas
 from spam.integrators import INTEGRATORS
@@ -117,7 +117,7 @@ SCHEMA = {
         "snapshots": Key(int, 0, "field snapshot every this many steps (0: first and last)", check=non_negative),
         "checkpoint_every": Key(int, 0, "full checkpoint (checkpoint.npz, to resume from) at the first observation "
                                         "after this many steps (0: by time only)", check=non_negative),
-        "checkpoint_minutes": Key(float, 10.0, "full checkpoint at least this often in wall time", check=positive),
+        "checkpoint_minutes": checkpoint_minutes(),
     },
     "projectile": PROJECTILE,
     "effects": Table(effect_schemas(), "physical terms, one table each"),

@@ -175,8 +175,8 @@ def spam_sensitivity(N=2500, h_dx=2.523, t_book=900.0, remedy="recommended+shift
         late = [centre_to_wall(spam_on_grid(ParticleSampler(result.rates, result.snapshot_arrays(i)["y"],
                                                             snap["time"]), grid, scale)[1][mid], gx[mid])
                 for i, snap in enumerate(result.snapshots) if snap["time"] * scale >= 0.5 * t_book]
-        rows.append({"variant": name, "centre_to_wall": float(np.nanmean(late)), "centre_spread": float(np.nanstd(late)),
-                     "ke_book": row["ke_book"],
+        rows.append({"variant": name, "centre_to_wall": float(np.nanmean(late)),
+                     "centre_spread": float(np.nanstd(late)), "ke_book": row["ke_book"],
                      "ke_field_error": row["ke_field_error"], "velocity_l2": row["velocity_l2"],
                      "velocity_l2_aligned": row["velocity_l2_aligned"], "nusselt_bottom": row["nusselt_bottom"],
                      "nusselt_top": row["nusselt_top"], "budget_residual": row["budget_residual"],

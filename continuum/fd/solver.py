@@ -15,7 +15,8 @@ from continuum.fd.rk4 import rk4_step
 from continuum.fd.steady import SteadyStateDetector
 from spam.core.guards import require_memory, require_stable_dt
 from spam.core.result import Result, Schedule, Stepper, run_steps
-from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
+from spam.core.scene.schema import Key, SceneError, Table, checkpoint_minutes, in_range, non_negative, positive, \
+    scene_meta
 
 _WALL = {
     "velocity": Key(str, "no_slip", "velocity condition on the wall", choices=("no_slip",)),
@@ -71,9 +72,7 @@ SCHEMA = {
         "observe_interval": Key(float, 10.0, "time between time-series samples", check=positive),
         "snapshot_interval": Key(float, 0.0, "time between field snapshots (0: first and last only)",
                                  check=non_negative),
-        "checkpoint_minutes": Key(float, 10.0, "full checkpoint (checkpoint.npz, to resume from with `spamcv run "
-                                               "--resume`) at least this often in wall time; Ctrl-C writes one too",
-                                  check=positive),
+        "checkpoint_minutes": checkpoint_minutes(),
     },
     "effects": Table({
         "viscosity": {

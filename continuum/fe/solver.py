@@ -14,7 +14,8 @@ import numpy as np
 
 from spam.core.guards import require_stable_dt
 from spam.core.result import Result, Schedule, Stepper, deferred_interrupts, run_steps
-from spam.core.scene.schema import Key, SceneError, Table, in_range, non_negative, positive, scene_meta
+from spam.core.scene.schema import Key, SceneError, Table, checkpoint_minutes, in_range, non_negative, positive, \
+    scene_meta
 from spam.core.solids.plasticity import RULES
 from continuum.fe import forces
 from continuum.fe.contact import RigidDisc
@@ -95,9 +96,7 @@ SCHEMA = {
         "snapshots": Key(int, 4, "field snapshots (VTU + npz) besides the first and last", check=non_negative),
         "observations": Key(int, 400, "time-series records over the run", check=positive),
         "render": Key(bool, False, "write a pyvista PNG of the plastic strain with every snapshot"),
-        "checkpoint_minutes": Key(float, 10.0, "full checkpoint (checkpoint.npz, to resume from with `spamcv run "
-                                               "--resume`) at least this often in wall time; Ctrl-C writes one too",
-                                  check=positive),
+        "checkpoint_minutes": checkpoint_minutes(),
     },
     "projectile": {
         "present": Key(bool, False, "a rigid disc hits the body"),

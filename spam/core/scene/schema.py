@@ -87,6 +87,13 @@ def scene_meta(*solvers: str) -> dict:
     }
 
 
+def checkpoint_minutes() -> Key:
+    """The `output.checkpoint_minutes` key of every solver that writes checkpoints (SPAM, MD, the grid, the finite
+    elements): how often in wall time, besides the checkpoint every stop writes."""
+    return Key(float, 10.0, "full checkpoint (checkpoint.npz, to resume from with `spamcv run --resume`) at least "
+                            "this often in wall time; Ctrl-C and SIGTERM write one too", check=positive)
+
+
 # ---- validated values ----------------------------------------------------------------------------------
 
 class Section:
