@@ -36,7 +36,7 @@ def summation_density(x, k: Kernel, mass=None, lower=None, upper=None, periodic=
     cells = CellList(x.shape[1], k.h, lower, upper, periodic)
     nb, count = cells.build(x, n_query)
     rho = np.empty(n_query)
-    passes.density(x, mass, nb, count, k.kind, k.norm, k.h, periodic, length, rho)
+    passes.density(x, mass, np.zeros(0), nb, count, (k.kind, k.norm, k.h, periodic, length), rho)
     return rho
 
 

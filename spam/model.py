@@ -26,12 +26,19 @@ class Model:
     eos_params: np.ndarray
     boundaries: Boundaries
     continuity: bool = False
+    density_weight: tuple = ()  # (kernel, norm) of the density sum, if not the kernel's (resolution.density_kernel)
+    normalised: bool = False  # the Shepard-normalised density sum (resolution.density = "normalised")
     effects: tuple = ()  # spam.effects units of the listed effects, in spam.effects:EFFECTS order
     needs: frozenset = frozenset()  # intermediate fields the effects need (spam/effects/base.py)
     skin: float = 0.0  # Verlet skin of the neighbour table, in smoothing lengths (spam/verlet.py)
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     extra: dict = field(default_factory=dict)
+
+    @property
+    def density_geometry(self) -> tuple:
+        """(kernel, norm, h) of the density sum."""
+        return (*(self.density_weight or (self.kernel, self.norm)), self.h)
 
     @property
     def n(self) -> int:
@@ -96,5 +103,7 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     effects = active_effects(scene, Setup(scene, kernel, norm, h))
     return Model(dim=dim, kernel=kernel, h=h, norm=norm, skin=res.skin, mass=np.full(n_particles, mat.mass),
                  eos_kind=kind, eos_params=params, boundaries=boundaries_from_scene(scene),
-                 continuity=res.density == "continuity", effects=effects,
+                 continuity=res.density == "continuity", normalised=res.density == "normalised",
+                 density_weight=(KERNELS[res.density_kernel], normalisation(KERNELS[res.density_kernel], dim, h))
+                 if res.density_kernel else (), effects=effects,
                  needs=frozenset().union(*(e.needs for e in effects)), frozen=frozen)

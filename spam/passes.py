@@ -27,16 +27,25 @@ CHUNK = 64
 
 
 @numba.njit(cache=True, parallel=True)
-def density(x, mass, nb, count, kind, norm, h, periodic, length, rho):
-    """rho_i = sum_j m_j w_ij, self term included [book 3.6, 3.7]."""
+def density(x, mass, volume, nb, count, geometry, rho):
+    """rho_i = sum_j m_j w_ij, self term included [book 3.6, 3.7]; where `volume` has rows, the Shepard-normalised
+    sum rho_i = sum_j m_j w_ij / sum_j V_j w_ij with the volumes V_j = m_j / rho_j of a first sum (Randles and
+    Libersky 1996), which takes out the part of the arrangement's density error that varies from particle to
+    particle. geometry = (kernel, norm, h, periodic, length)."""
+    kind, norm, h, periodic, length = geometry
     dim = x.shape[1]
     w0 = kernel(kind, norm, h, 0.0)[0]
+    normalised = volume.size > 0
     for i in numba.prange(rho.size):
         s = mass[i] * w0
+        shepard = volume[i] * w0 if normalised else 1.0
         for k in range(count[i]):
             j = nb[i, k]
-            s += mass[j] * kernel(kind, norm, h, np.sqrt(squared_distance(x, i, j, dim, periodic, length)))[0]
-        rho[i] = s
+            w = kernel(kind, norm, h, np.sqrt(squared_distance(x, i, j, dim, periodic, length)))[0]
+            s += mass[j] * w
+            if normalised:
+                shepard += volume[j] * w
+        rho[i] = s / shepard
 
 
 @numba.njit(cache=True, parallel=True)

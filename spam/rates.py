@@ -191,15 +191,27 @@ class Rates:
         # the wall each boundary point stands for, for the walls' energy budget [book 5.10]
         ev.source = m.boundaries.boundary_class(ev.X, N - m.frozen, N) if ev.with_energies and self.walled else None
 
+    def summed_density(self, X, mass, nb, count, N):
+        """rho_i = sum_j m_j w_ij over points X (images included) [book 3.6] with the scene's density weight, and
+        Shepard-normalised by the volumes of that first sum where the scene asks (spam/passes.py:density)."""
+        m = self.m
+        geometry = (*m.density_geometry, self.periodic, self.length)
+        rho = np.empty(N)
+        passes.density(X, mass, EMPTY1, nb, count, geometry, rho)
+        self.calls["density"] += 1
+        if m.normalised:
+            volume = self.extend("scalar", mass[:N] / rho)
+            passes.density(X, mass, volume, nb, count, geometry, rho)
+            self.calls["density"] += 1
+        return rho
+
     def _density(self, ev, summed_density):
         """Density by summation [book 3.6] or from the state (continuity), then the values the images carry."""
         m, N = self.m, ev.N
         if m.continuity and not summed_density:
             ev.rho = ev.y[:, self.col_rho].copy()
         else:
-            ev.rho = np.empty(N)
-            passes.density(ev.X, ev.mass, ev.nb, ev.count, *ev.geometry, ev.rho)
-            self.calls["density"] += 1
+            ev.rho = self.summed_density(ev.X, ev.mass, ev.nb, ev.count, N)
         ev.rho_all = self.extend("scalar", ev.rho)
         ev.v_all = self.extend("velocity", ev.v)
         if m.evolves_energy:
@@ -317,8 +329,7 @@ class Rates:
         self.skin.reference = None  # this table is not the one the skin tracks: the next evaluation rebuilds
         mass = self.extend("scalar", m.mass)
         geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
-        rho = np.empty(N)  # the summed density, whatever the scene evolves: V_j = m_j / rho_j of the arrangement
-        passes.density(X, mass, nb, count, *geometry, rho)
+        rho = self.summed_density(X, mass, nb, count, N)  # whatever the scene evolves: V_j = m_j / rho_j
         zeroth, first = np.empty((N, D)), np.empty((N, D, D))
         kernel_moments(X, mass, self.extend("scalar", rho), nb, count, *geometry, zeroth, first)
         return zeroth, first

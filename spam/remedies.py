@@ -21,6 +21,8 @@
   pressure of their image temperature;
 * ``relaxed-start``: a relaxed, disordered start (``initial.lattice = "glass"``, spam/relaxation.py) instead of
   the lattice, which a fluid under pressure rearranges (book 6.11);
+* ``shepard-density``: the summed density normalised by the summed volumes (Randles and Libersky 1996;
+  spam/passes.py:density), which takes out its particle-to-particle part of the arrangement's error;
 * ``continuity``: the density integrated by the continuity equation instead of summed [book 3.7];
   ``delta-sph`` the same with the delta-SPH density diffusion of Antuono et al. 2010
   (spam/effects/density_diffusion.py);
@@ -48,6 +50,7 @@ REMEDIES: dict[str, dict] = {
             "effects.particle_shifting.background_pressure": 1.0},
     "wendland-c4": {"resolution.kernel": "wendland_c4"},
     "relaxed-start": {"initial.lattice": "glass"},
+    "shepard-density": {"resolution.density": "normalised"},
     "continuity": {"resolution.density": "continuity"},
     "delta-sph": {"resolution.density": "continuity", "effects.density_diffusion": {}},
 }

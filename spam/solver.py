@@ -98,8 +98,11 @@ SCHEMA = {
         "h": Key(float, doc="support radius of the weight function", check=positive),
         "skin": Key(float, 0.1, "Verlet skin of the neighbour table and images, in units of h (0: rebuilt at every "
                                 "evaluation; 0.1 measured fastest)", check=non_negative),
-        "density": Key(str, "summation", "density by summation or by the continuity equation",
-                       choices=("summation", "continuity")),
+        "density": Key(str, "summation", "density by summation [book 3.6], the same normalised by the summed volumes "
+                                         "(Shepard; spam/passes.py:density), or by the continuity equation",
+                       choices=("summation", "normalised", "continuity")),
+        "density_kernel": Key(str, "", "weight function of the density sum, if not `kernel` (isolates the density's "
+                                       "part in a weight function's error)", choices=("", *KERNELS)),
         "continuity_start": Key(str, "summed", "initial continuity density: the summed density, or the material's "
                                                "stress-free rho0 everywhere (a solid with stress-free free surfaces, "
                                                "book 9.13)", choices=("summed", "rho0")),

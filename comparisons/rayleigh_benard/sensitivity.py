@@ -106,6 +106,9 @@ SPAM_VARIANTS: dict[str, dict] = {
     "two-pass transport": {"effects.viscosity.form": "gradient", "effects.heat_conduction.form": "gradient"},
     "image pressure from state": {"effects.pressure.images": "state"},
     "Wendland C4 kernel": {"resolution.kernel": "wendland_c4"},
+    "Wendland C4 density sum": {"resolution.density_kernel": "wendland_c4"},
+    "Wendland C4 forces, Lucy density sum": {"resolution.kernel": "wendland_c4", "resolution.density_kernel": "lucy"},
+    "Shepard-normalised density": {"resolution.density": "normalised"},
 }
 
 

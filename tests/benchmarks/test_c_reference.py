@@ -45,7 +45,7 @@ def _spam(y, lower, length):
     mass = np.ones(len(x))
     norm = normalisation(LUCY, 2, H)
     rho = np.empty(len(x))
-    passes.density(x, mass, nb, count, LUCY, norm, H, periodic, length, rho)
+    passes.density(x, mass, np.zeros(0), nb, count, (LUCY, norm, H, periodic, length), rho)
     e = y[:, 4]
     s_iso = -(rho * e) / (rho * rho)  # 2D ideal gas, P = rho e
     acc, e_dot = np.empty((len(x), 2)), np.empty(len(x))

@@ -29,7 +29,7 @@ def test_isotropic_2d_loop_equals_general_loop(kernel, heat, shear_rate):
     nb, count = CellList(2, H, [0.0, 0.0], L, periodic).build(x, n)
     kind, norm = KERNELS[kernel], normalisation(KERNELS[kernel], 2, H)
     rho = np.empty(n)
-    passes.density(x, mass, nb, count, kind, norm, H, periodic, L, rho)
+    passes.density(x, mass, np.zeros(0), nb, count, (kind, norm, H, periodic, L), rho)
     s_iso = -(rho * rho / 2) / (rho * rho)
     q = q if heat else np.zeros((0, 0))
     z1, z3 = np.zeros(0), np.zeros((0, 0, 0))

@@ -280,3 +280,33 @@ def test_shifting_keeps_a_stirred_arrangement_ordered():
                             progress=False)
         ends.append(moment_errors(result.rates, result.state, 10.0)["first_moment"])
     assert ends[0] > 0.12 and ends[1] < 0.5 * ends[0]
+
+
+def test_shepard_density_keeps_a_lattice_and_evens_out_a_disordered_arrangement():
+    """resolution.density = "normalised": rho_i = sum_j m_j w_ij / sum_j V_j w_ij (spam/passes.py:density) is the
+    plain sum on a lattice, and on a jittered lattice of true density 1 (unit mass per unit cell) its
+    particle-to-particle spread is about half the plain sum's."""
+    def rho(displacement, density):
+        y, _, rates = _rates({"pressure": {}}, n=24, displacement=displacement, eos="isothermal", velocity="zero",
+                             resolution={"density": density})
+        return rates.evaluate(y, 0.0)["rho"]
+
+    assert np.abs(rho(0.0, "normalised") - rho(0.0, "summation")).max() < 1e-14
+    summed, normalised = rho(0.2, "summation"), rho(0.2, "normalised")
+    assert normalised.std() < 0.65 * summed.std()  # measured 0.0182 against 0.0337
+
+
+def test_density_kernel_sums_the_density_with_its_own_weight():
+    """resolution.density_kernel: the density is the sum with that weight (spam.interpolation), the forces keep
+    the scene's kernel."""
+    from spam.interpolation import summation_density
+    from spam.kernels import KERNELS, Kernel
+
+    y, model, rates = _rates({"pressure": {}}, n=12, eos="isothermal",
+                             resolution={"density_kernel": "wendland_c4"})
+    rho = rates.evaluate(y, 0.0)["rho"]
+    box = {"lower": [0.0, 0.0], "upper": [12.0, 12.0], "periodic": np.array([True, True])}
+    wendland = summation_density(y[:, :2], Kernel("wendland_c4", 2, 3.0), **box)
+    lucy = summation_density(y[:, :2], Kernel("lucy", 2, 3.0), **box)
+    assert np.abs(rho - wendland).max() < 1e-13 and np.abs(rho - lucy).max() > 1e-4
+    assert model.kernel == KERNELS["lucy"]
