@@ -26,7 +26,8 @@ class Model:
     eos_params: np.ndarray
     boundaries: Boundaries
     continuity: bool = False
-    density_weight: tuple = ()  # (kernel, norm) of the density sum, if not the kernel's (resolution.density_kernel)
+    density_weight: tuple = ()  # (kernel, norm) of the density sum (resolution.density_kernel)
+    transport_weight: tuple = (-1, 0.0)  # (kernel, norm) of the pair transport, kernel -1: the pressure's
     normalised: bool = False  # the Shepard-normalised density sum (resolution.density = "normalised")
     effects: tuple = ()  # spam.effects units of the listed effects, in spam.effects:EFFECTS order
     needs: frozenset = frozenset()  # intermediate fields the effects need (spam/effects/base.py)
@@ -38,7 +39,7 @@ class Model:
     @property
     def density_geometry(self) -> tuple:
         """(kernel, norm, h) of the density sum."""
-        return (*(self.density_weight or (self.kernel, self.norm)), self.h)
+        return (*self.density_weight, self.h)
 
     @property
     def n(self) -> int:
@@ -100,10 +101,12 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
                                       gamma=mat.gamma, P0=mat.P0)
     kernel, h = KERNELS[res.kernel], res.h
     norm = normalisation(kernel, dim, h)
-    effects = active_effects(scene, Setup(scene, kernel, norm, h))
+    setup = Setup(scene, kernel, norm, h)
+    effects = active_effects(scene, setup)
+    transport = setup.term_weight("transport")
     return Model(dim=dim, kernel=kernel, h=h, norm=norm, skin=res.skin, mass=np.full(n_particles, mat.mass),
                  eos_kind=kind, eos_params=params, boundaries=boundaries_from_scene(scene),
                  continuity=res.density == "continuity", normalised=res.density == "normalised",
-                 density_weight=(KERNELS[res.density_kernel], normalisation(KERNELS[res.density_kernel], dim, h))
-                 if res.density_kernel else (), effects=effects,
+                 density_weight=setup.term_weight("density"),
+                 transport_weight=transport if res.transport_kernel else (-1, 0.0), effects=effects,
                  needs=frozenset().union(*(e.needs for e in effects)), frozen=frozen)

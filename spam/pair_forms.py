@@ -106,16 +106,19 @@ def _boundary_exchange(i, c, v, m_i, mech, q, a_ij, boundary_heat, boundary_work
 @numba.njit(cache=True, parallel=True)
 def pair_forms(fields, form, table, geometry, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
     """Add the listed pair forms to acc and, where e_dot has rows, to the energy rate; fields = (x, v, T, mass, rho),
-    form = (P, correction, conservative, shear_coeff, normal_coeff, kappa) (PairForm.packed): the difference
+    form = (P, correction, conservative, shear_coeff, normal_coeff, kappa, transport_weight) (PairForm.packed): the
+    difference
     pressure force and its work (`_difference_pressure`; P has zero length when off), the pair viscosity and its
     heating (shear_coeff = A_i, normal_coeff = B_i per point, pair means taken; zero length when off), the pair
-    conduction (kappa; T the temperature). A sheared box adds the stream velocity difference.
+    conduction (kappa; T the temperature); viscosity and conduction with the weight transport_weight = (kernel,
+    norm) where its kernel is >= 0 (resolution.transport_kernel), else the pressure's. A sheared box adds the
+    stream velocity difference.
 
     Where boundary_heat has rows, also the energy the boundary points j of class source[j] >= 0 pass to each
     moving particle i (source[i] < 0), as `passes.boundary_exchange` does for the book's forms [book 5.10
     energy budget]: heat m_i (de_i/dt)_conduction and work m_i [v_i . (dv_i/dt) + (de_i/dt)_mechanical]."""
     x, v, T, mass, rho = fields
-    P, correction, conservative, shear_coeff, normal_coeff, kappa = form
+    P, correction, conservative, shear_coeff, normal_coeff, kappa, (transport_kind, transport_norm) = form
     nb, count = table
     kind, norm, h, periodic, length = geometry
     n, dim = acc.shape
@@ -137,7 +140,8 @@ def pair_forms(fields, form, table, geometry, shear_rate, source, acc, e_dot, bo
             if r2 == 0.0:
                 continue
             w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-            f = mass[j] / (rho[i] * rho[j]) * dw_r
+            dw_transport = dw_r if transport_kind < 0 else kernel(transport_kind, transport_norm, h, np.sqrt(r2))[1]
+            f = mass[j] / (rho[i] * rho[j]) * dw_transport
             for a in range(dim):
                 dv[a] = v[i, a] - v[j, a]
                 a_ij[a] = 0.0

@@ -266,6 +266,7 @@ class Rates:
             ev.pair_form.active else (EMPTY2, EMPTY2)
         if ev.pair_form.active:
             source = ev.source if account else EMPTY1.astype(np.int64)
+            ev.pair_form.transport_weight = m.transport_weight
             pair_forms((ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all), ev.pair_form.packed(), (ev.nb, ev.count),
                        ev.geometry, self.shear_rate, source, ev.acc, ev.e_dot, ev.pair_heat, ev.pair_work)
             self.calls["pair_forms"] += 1

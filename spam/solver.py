@@ -15,6 +15,7 @@ from spam.core.result import Result, Schedule, Stepper, run_steps
 from spam.core.scene.schema import Key, SceneError, Table, checkpoint_minutes, non_negative, positive, scene_meta
 from spam.diagnostics import diagnostics, energy_budget, health
 from spam.effects import check_effects, effect_schemas
+from spam.effects.base import TERM_WEIGHTS
 from spam.integrators import INTEGRATORS
 from spam.interpolation import ParticleSampler
 from spam.kernels import KERNELS
@@ -101,8 +102,9 @@ SCHEMA = {
         "density": Key(str, "summation", "density by summation [book 3.6], the same normalised by the summed volumes "
                                          "(Shepard; spam/passes.py:density), or by the continuity equation",
                        choices=("summation", "normalised", "continuity")),
-        "density_kernel": Key(str, "", "weight function of the density sum, if not `kernel` (isolates the density's "
-                                       "part in a weight function's error)", choices=("", *KERNELS)),
+        **{f"{term}_kernel": Key(str, "", f"weight function of the {what}, if not `kernel` (isolates that term's "
+                                            "part in a weight function's error)", choices=("", *KERNELS))
+           for term, what in TERM_WEIGHTS.items()},
         "continuity_start": Key(str, "summed", "initial continuity density: the summed density, or the material's "
                                                "stress-free rho0 everywhere (a solid with stress-free free surfaces, "
                                                "book 9.13)", choices=("summed", "rho0")),

@@ -108,6 +108,8 @@ SPAM_VARIANTS: dict[str, dict] = {
     "Wendland C4 kernel": {"resolution.kernel": "wendland_c4"},
     "Wendland C4 density sum": {"resolution.density_kernel": "wendland_c4"},
     "Wendland C4 forces, Lucy density sum": {"resolution.kernel": "wendland_c4", "resolution.density_kernel": "lucy"},
+    "Wendland C4 viscosity and conduction": {"resolution.transport_kernel": "wendland_c4"},
+    "Wendland C4 shifting": {"resolution.shifting_kernel": "wendland_c4"},
     "Shepard-normalised density": {"resolution.density": "normalised"},
 }
 

@@ -64,6 +64,11 @@ class Effect:
         return f"<effect {self.name}>"
 
 
+#: terms that may take a weight function of their own (resolution.<term>_kernel), to isolate a weight's error
+TERM_WEIGHTS = {"density": "density sum [book 3.6]", "transport": "pair viscosity and conduction (spam/pair_forms.py)",
+                "shifting": "particle shifting (spam/effects/particle_shifting.py)"}
+
+
 class Setup:
     """What an effect may read when it is built: the scene, the dimension and the weight function."""
 
@@ -71,11 +76,20 @@ class Setup:
         self.scene, self.kernel, self.norm, self.h = scene, kernel, norm, h
         self.dim = scene.domain.dimension
 
-    def weight(self, r: float) -> float:
-        """w(r) of the scene's weight function."""
+    def term_weight(self, term: str) -> tuple:
+        """(kernel, norm) of one of TERM_WEIGHTS: its own resolution.<term>_kernel where the scene gives one, else
+        the scene's weight function."""
+        from spam.kernels import KERNELS, normalisation
+
+        name = getattr(self.scene.resolution, f"{term}_kernel", "") if "resolution" in self.scene else ""
+        return (KERNELS[name], normalisation(KERNELS[name], self.dim, self.h)) if name else (self.kernel, self.norm)
+
+    def weight(self, r: float, term: str = "") -> float:
+        """w(r) of the scene's weight function, or of `term`'s own."""
         from spam.kernels import kernel as kernel_value
 
-        return float(kernel_value(self.kernel, self.norm, self.h, r)[0])
+        kind, norm = self.term_weight(term) if term else (self.kernel, self.norm)
+        return float(kernel_value(kind, norm, self.h, r)[0])
 
     def initial_spacing(self) -> float:
         """Nearest-neighbour distance of the scene's initial lattice."""
@@ -156,10 +170,11 @@ class PairForm:
         self.P, self.correction, self.conservative = EMPTY1, EMPTY3, False  # difference pressure
         self.shear, self.normal = EMPTY1, EMPTY1  # pair viscosity A_i, B_i
         self.kappa = EMPTY1  # pair conduction
+        self.transport_weight = (-1, 0.0)  # (kernel, norm) of viscosity and conduction; kernel -1: the pressure's
 
     @property
     def active(self) -> bool:
         return bool(self.P.size or self.shear.size or self.kappa.size)
 
     def packed(self) -> tuple:
-        return self.P, self.correction, self.conservative, self.shear, self.normal, self.kappa
+        return self.P, self.correction, self.conservative, self.shear, self.normal, self.kappa, self.transport_weight

@@ -84,7 +84,8 @@ class ParticleShifting(Effect):
         self.beta, self.h = params.coefficient, setup.h
         self.transport = params.law == "tvf"
         self.p_b_dt = params.background_pressure * setup.scene.time.dt
-        self.w_dp = setup.weight(setup.initial_spacing())
+        self.weight = setup.term_weight("shifting")  # resolution.shifting_kernel, or the scene's
+        self.w_dp = setup.weight(setup.initial_spacing(), "shifting")
         self.correct = params.convective_correction
         gas = setup.scene.material.eos == "ideal_gas"
         self.needs = frozenset() if not self.correct else \
@@ -111,8 +112,9 @@ class ParticleShifting(Effect):
         """dv_i = -beta h c_i grad C_i for the moving particles, or -p_b dt grad C_i (tvf)."""
         N = ev.N
         grad_C = np.empty((N, ev.D))
-        concentration_gradient(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *ev.geometry, self.clump, self.power,
-                               self.w_dp, self.transport, grad_C)
+        _, _, h, periodic, length = ev.geometry
+        concentration_gradient(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *self.weight, h, periodic, length,
+                               self.clump, self.power, self.w_dp, self.transport, grad_C)
         if self.transport:
             return -self.p_b_dt * grad_C
         return -(self.beta * self.h * ev.sound[:N])[:, None] * grad_C

@@ -310,3 +310,26 @@ def test_density_kernel_sums_the_density_with_its_own_weight():
     lucy = summation_density(y[:, :2], Kernel("lucy", 2, 3.0), **box)
     assert np.abs(rho - wendland).max() < 1e-13 and np.abs(rho - lucy).max() > 1e-4
     assert model.kernel == KERNELS["lucy"]
+
+
+@pytest.mark.parametrize("term", ["transport", "shifting"])
+def test_a_term_with_its_own_weight_changes_only_that_term(term):
+    """resolution.<term>_kernel: the pair viscosity and conduction, or the shifting, with Wendland's C4 while the
+    rest keeps Lucy's. Its part of the rates is that of Wendland's kernel for the forces on Lucy's density sum;
+    the other parts are Lucy's."""
+    effects = {**VISCOUS, **CONDUCTING} if term == "transport" else \
+        {"particle_shifting": {"coefficient": 0.5, "convective_correction": False}, "pressure": {}}
+
+    def rate(resolution):  # random velocities and a temperature contrast for the transport, none for the shift
+        y, _, rates = _rates(effects, n=12, displacement=0.2, resolution=resolution,
+                             velocity="random" if term == "transport" else "zero")
+        y[:, 4] += 0.2 * np.sin(y[:, 0])
+        return rates(y, 0.0)
+
+    mixed, lucy = rate({f"{term}_kernel": "wendland_c4"}), rate({})
+    wendland = rate({"kernel": "wendland_c4", "density_kernel": "lucy"})
+    own = slice(2, None) if term == "transport" else slice(0, 2)  # the velocity and energy rates, or the shift
+    other = slice(0, 2) if term == "transport" else slice(2, None)
+    assert np.abs(mixed[:, own] - wendland[:, own]).max() < 1e-12
+    assert np.abs(mixed[:, own] - lucy[:, own]).max() > 1e-4
+    assert np.abs(mixed[:, other] - lucy[:, other]).max() < 1e-12
