@@ -106,17 +106,12 @@ def _boundary_exchange(i, c, v, m_i, mech, q, a_ij, boundary_heat, boundary_work
 @numba.njit(cache=True, parallel=True)
 def pair_forms(fields, form, table, geometry, shear_rate, source, acc, e_dot, boundary_heat, boundary_work):
     """Add the listed pair forms to acc and, where e_dot has rows, to the energy rate; fields = (x, v, T, mass, rho),
-    form = (P, correction, conservative, shear_coeff, normal_coeff, kappa, transport_weight) (PairForm.packed): the
-    difference
-    pressure force and its work (`_difference_pressure`; P has zero length when off), the pair viscosity and its
-    heating (shear_coeff = A_i, normal_coeff = B_i per point, pair means taken; zero length when off), the pair
-    conduction (kappa; T the temperature); viscosity and conduction with the weight transport_weight = (kernel,
-    norm) where its kernel is >= 0 (resolution.transport_kernel), else the pressure's. A sheared box adds the
-    stream velocity difference.
-
-    Where boundary_heat has rows, also the energy the boundary points j of class source[j] >= 0 pass to each
-    moving particle i (source[i] < 0), as `passes.boundary_exchange` does for the book's forms [book 5.10
-    energy budget]: heat m_i (de_i/dt)_conduction and work m_i [v_i . (dv_i/dt) + (de_i/dt)_mechanical]."""
+    form = PairForm.packed: the difference pressure force and its work (P has zero length when off), the pair
+    viscosity and its heating (A_i, B_i per point, pair means taken), the pair conduction (kappa), those two with
+    their own (kernel, norm) where its kernel is >= 0 (resolution.transport_kernel). A sheared box adds the stream
+    velocity difference. Where boundary_heat has rows, also the energy the boundary points j of class
+    source[j] >= 0 pass to each moving particle i (source[i] < 0), as `passes.boundary_exchange` does for the
+    book's forms [book 5.10 energy budget]: heat m_i (de_i/dt)_conduction, work m_i [v_i . dv_i/dt + (de_i/dt)_mech]."""
     x, v, T, mass, rho = fields
     P, correction, conservative, shear_coeff, normal_coeff, kappa, (transport_kind, transport_norm) = form
     nb, count = table
