@@ -13,6 +13,8 @@
   verification flows and of the Rayleigh-Benard gas;
 * ``wendland-c4``: Wendland's C4 weight function instead of Lucy's (smoother pair forces, no pairing instability
   at large neighbour counts; Dehnen and Aly 2012), best with the joint limit's growing h/dx;
+* ``wendland-shifting``: Wendland's C4 weight in the shifting only (resolution.shifting_kernel), the term whose
+  weight moves the Rayleigh-Benard roll centres (README);
 * ``gradient-correction``: the difference pressure with kernel-gradient-corrected pair gradients
   (spam/gradient_correction.py), exact for a linear (hydrostatic) pressure on any arrangement;
 * ``conservative-work``: the difference pressure with the work that conserves total energy with it (its
@@ -49,6 +51,7 @@ REMEDIES: dict[str, dict] = {
     "tvf": {"effects.particle_shifting": {}, "effects.particle_shifting.law": "tvf",
             "effects.particle_shifting.background_pressure": 1.0},
     "wendland-c4": {"resolution.kernel": "wendland_c4"},
+    "wendland-shifting": {"resolution.shifting_kernel": "wendland_c4"},
     "relaxed-start": {"initial.lattice": "glass"},
     "shepard-density": {"resolution.density": "normalised"},
     "continuity": {"resolution.density": "continuity"},
