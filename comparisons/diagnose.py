@@ -127,11 +127,12 @@ def _response(rates, model, y, effect, mode, velocity_axis):
 
 
 def diagnose(out: Path, echo=print) -> list[dict]:
-    """One row per finished SPAM run of the comparison in `out`: moment errors and the transport rates per region
-    (`transport_rates`) at its start and at its end."""
+    """One row per finished SPAM run of the comparison in `out`: moment errors, the shifting's speed over the flow's
+    (`spam.diagnostics:shifting_speed`) and the transport rates per region (`transport_rates`) at its start and at
+    its end."""
     from comparisons.rayleigh_benard import finished_runs
     from comparisons.report import markdown_table
-    from spam.diagnostics import moment_errors
+    from spam.diagnostics import moment_errors, shifting_speed
     from spam.solver import initial_state
 
     report = json.loads((Path(out) / "comparison.json").read_text())
@@ -145,7 +146,7 @@ def diagnose(out: Path, echo=print) -> list[dict]:
                                                                           ("heat_conduction", "conduction"))
                          for region, rate in transport_rates(scene, y, effect).items()}
             rows.append({"run": label, "when": when, "ke_field_error": row["ke_field_error"],
-                         **moment_errors(rates, y, t), **transport})
+                         **moment_errors(rates, y, t), "shift_speed": shifting_speed(rates, y, t), **transport})
     echo(markdown_table(rows))
     return rows
 

@@ -162,3 +162,15 @@ def moment_errors(rates, y: np.ndarray, t: float) -> dict:
     dim = first.shape[1]
     return {"zeroth_moment": float(np.sqrt(np.mean(np.sum(zeroth ** 2, axis=1))) * rates.m.h),
             "first_moment": float(np.sqrt(np.mean(np.sum((first - np.eye(dim)) ** 2, axis=(1, 2)))))}
+
+
+def shifting_speed(rates, y: np.ndarray, t: float) -> float:
+    """The RMS speed by which the listed particle shifting moves the particles off the flow (the position rate
+    less the velocity, spam/effects/particle_shifting.py), over the RMS flow speed: how far the shift carries
+    particles, their mass and what the convective corrections do not correct, per unit of the flow; NaN without
+    shifting."""
+    if rates.m.effect("particle_shifting") is None:
+        return float("nan")
+    D = rates.D
+    shift = rates(y, t)[:, :D] - y[:, D:2 * D]
+    return float(np.sqrt(np.mean(np.sum(shift ** 2, axis=1)) / np.mean(np.sum(y[:, D:2 * D] ** 2, axis=1))))

@@ -146,6 +146,7 @@ def spam_sensitivity(N=2500, h_dx=2.523, t_book=900.0, remedy="recommended+shift
     from comparisons.runstore import RunStore
     from spam.core.result.result import SimulationError
     from spam.core.scene import SceneError
+    from spam.diagnostics import shifting_speed
     from spam.interpolation import ParticleSampler
 
     unknown = sorted(set(names or ()) - set(SPAM_VARIANTS))
@@ -185,6 +186,8 @@ def spam_sensitivity(N=2500, h_dx=2.523, t_book=900.0, remedy="recommended+shift
                      "ke_field_error": row["ke_field_error"], "velocity_l2": row["velocity_l2"],
                      "velocity_l2_aligned": row["velocity_l2_aligned"], "nusselt_bottom": row["nusselt_bottom"],
                      "nusselt_top": row["nusselt_top"], "budget_residual": row["budget_residual"],
-                     "first_moment": row["first_moment"], "wall_seconds": row["wall_seconds"], "stopped": ""})
+                     "first_moment": row["first_moment"],
+                     "shift_speed": shifting_speed(result.rates, result.state, result.series["time"][-1]),
+                     "wall_seconds": row["wall_seconds"], "stopped": ""})
     echo(markdown_table(rows, next((list(r) for r in rows if "ke_book" in r), None)))
     return rows

@@ -333,3 +333,17 @@ def test_a_term_with_its_own_weight_changes_only_that_term(term):
     assert np.abs(mixed[:, own] - wendland[:, own]).max() < 1e-12
     assert np.abs(mixed[:, own] - lucy[:, own]).max() > 1e-4
     assert np.abs(mixed[:, other] - lucy[:, other]).max() < 1e-12
+
+
+def test_shifting_speed_is_the_shift_over_the_flow_speed():
+    """spam.diagnostics.shifting_speed: NaN without shifting; with it, the RMS of the position rate less the
+    velocity over the RMS velocity, which grows with the shifting coefficient on the same arrangement."""
+    from spam.diagnostics import shifting_speed
+
+    def speed(effects):
+        y, _, rates = _rates(effects, n=12, displacement=0.2)
+        return shifting_speed(rates, y, 0.0)
+
+    assert np.isnan(speed({"pressure": {}}))
+    weak, strong = (speed({"pressure": {}, "particle_shifting": {"coefficient": c}}) for c in (0.1, 0.2))
+    assert 0.0 < weak and strong == pytest.approx(2.0 * weak, rel=1e-12)
