@@ -66,7 +66,6 @@ def test_nothing_below_the_command_line_imports_it(folder):
 KERNELS_OVER_LIMITS = {
     "spam/md.py:pair_forces": (18, 0),
     "continuum/fd/rates.py:zone_pass": (18, 77), "spam/passes.py:gradients": (17, 0),
-    "continuum/fe/forces.py:element_forces": (17, 137),
     "spam/effects/particle_shifting.py:concentration_gradient": (15, 0),
     "spam/effects/density_diffusion.py:density_diffusion": (14, 0),
     "spam/density_potentials.py:surface_and_curvature_forces": (14, 0), "spam/interpolation.py:_mesh_average": (13, 0),

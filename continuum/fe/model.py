@@ -150,10 +150,14 @@ class Body:
             dt = min(dt, 2.0 / np.sqrt(self.projectile.stiffness / self.mass.min()))
         return dt
 
+    @property
+    def elements(self) -> tuple:
+        """The read-only element data of forces.element_forces: (conn, dndxi, wq, mass_e, area0_e, par)."""
+        return self.t_conn, self.disc.dndxi, self.disc.weights, self.mass_e, self.area0_e, self.par
+
     def _update(self, dt: float):
-        forces.element_forces(self.x, self.v, dt, self.t_conn, self.disc.dndxi, self.disc.weights, self.mass_e,
-                              self.area0_e, self.s, self.eps_p, self.elastic_work, self.q_visc, self.alive, self.par, self.fe, self.diag,
-                              self.scratch)
+        forces.element_forces((self.x, self.v, dt), self.elements, self.s, self.eps_p, self.elastic_work, self.q_visc,
+                              self.alive, self.fe, self.diag, self.scratch)
         forces.gather_forces(self.fe, self.node_start, self.node_entries, self.f_int)
         d = self.diag
         self.totals["plastic"] += d[:, forces.D_PLASTIC].sum()

@@ -72,9 +72,8 @@ def test_jaumann_keeps_invariants_of_a_rotating_prestressed_square():
         mid = rotated(omega * (n + 0.5) * dt)
         body.v = omega * np.column_stack([-mid[:, 1], mid[:, 0]])
         body.x = mid + 0.5 * dt * body.v
-        forces.element_forces(body.x, body.v, dt, body.t_conn, body.disc.dndxi, body.disc.weights, body.mass_e,
-                              body.area0_e, body.s, body.eps_p, body.elastic_work, body.q_visc, body.alive,
-                              body.par, body.fe, body.diag, body.scratch)
+        forces.element_forces((body.x, body.v, dt), body.elements, body.s, body.eps_p, body.elastic_work, body.q_visc,
+                              body.alive, body.fe, body.diag, body.scratch)
     sxx, syy, szz, sxy = body.s.reshape(-1, 4).T
     assert np.allclose(sxx + syy, 0.0, atol=1e-12)
     invariant = (sxx - syy) ** 2 + 4 * sxy ** 2
