@@ -38,15 +38,22 @@ D_PLASTIC, D_VISCOUS, D_HOURGLASS, D_ERODED, D_MEAN_STRESS, D_PLASTIC_STRAIN, D_
 N_DIAG = 11
 
 
+@numba.njit(cache=True, inline="always")
+def _nodal_gradient(f, dn, nen):
+    """sum_i f_ia dn_ib of nodal values f (nen, 2) and shape-function gradients dn (nen, 2), as (00, 01, 10, 11)."""
+    g00 = g01 = g10 = g11 = 0.0
+    for i in range(nen):
+        g00 += f[i, 0] * dn[i, 0]
+        g01 += f[i, 0] * dn[i, 1]
+        g10 += f[i, 1] * dn[i, 0]
+        g11 += f[i, 1] * dn[i, 1]
+    return g00, g01, g10, g11
+
+
 @numba.njit(cache=True)
 def _jacobian(xe, dndxi_q, nen, grad):
     """det J of one quadrature point for element coordinates xe (nen, 2); writes dN/dx (nen, 2) into grad."""
-    j00 = j01 = j10 = j11 = 0.0
-    for i in range(nen):
-        j00 += xe[i, 0] * dndxi_q[i, 0]
-        j01 += xe[i, 0] * dndxi_q[i, 1]
-        j10 += xe[i, 1] * dndxi_q[i, 0]
-        j11 += xe[i, 1] * dndxi_q[i, 1]
+    j00, j01, j10, j11 = _nodal_gradient(xe, dndxi_q, nen)
     det = j00 * j11 - j01 * j10
     for i in range(nen):
         # dN/dx_a = sum_b dN/dxi_b (J^-1)_ba
@@ -166,13 +173,7 @@ def velocity_gradient(xm, ve, dndxi_q, g):
     """l_ab = dv_a/dx_b at one quadrature point of the mid-step configuration xm, and det J there (book 8.6)."""
     nen = dndxi_q.shape[0]
     det = _jacobian(xm, dndxi_q, nen, g)
-    l00 = l01 = l10 = l11 = 0.0
-    for i in range(nen):
-        l00 += ve[i, 0] * g[i, 0]
-        l01 += ve[i, 0] * g[i, 1]
-        l10 += ve[i, 1] * g[i, 0]
-        l11 += ve[i, 1] * g[i, 1]
-    return l00, l01, l10, l11, det
+    return (*_nodal_gradient(ve, g, nen), det)
 
 
 @numba.njit(cache=True, inline="always")
