@@ -74,14 +74,13 @@ class Model:
         drho, dvx, dvy, de, dbudget = self.split(self._out)
         g = self.grid
         zone_pass, node_pass = kernels.kernels_for(g.nx * g.ny)
-        dbudget[:5] = zone_pass(
-            rho, vx, vy, e, g.dx, g.dy, g.periodic,
-            self.viscous, self.nu is not None, self.nu if self.nu is not None else (self.eta or 0.0),
-            self.conducting, self.diffusivity is not None,
-            C_V * self.diffusivity if self.diffusivity is not None else (self.kappa or 0.0),
-            self.side_conducting, self.gravity[0], self.gravity[1], self.zone, drho)
-        node_pass(rho, vx, vy, self.zone, g.dx, g.dy, g.periodic, self.side_conducting,
-                          self.gravity[0], self.gravity[1], dvx, dvy, de)
+        grid = (g.dx, g.dy, g.periodic, self.side_conducting)
+        gravity = (float(self.gravity[0]), float(self.gravity[1]))
+        viscosity = (self.viscous, self.nu is not None, self.nu if self.nu is not None else (self.eta or 0.0))
+        conduction = (self.conducting, self.diffusivity is not None,
+                      C_V * self.diffusivity if self.diffusivity is not None else (self.kappa or 0.0))
+        dbudget[:5] = zone_pass(rho, vx, vy, e, grid, viscosity, conduction, gravity, self.zone, drho)
+        node_pass(rho, vx, vy, self.zone, grid, gravity, dvx, dvy, de)
         dbudget[5] = self._add_heat_source(rho, de) if self.heat_source else 0.0
         return self._out
 

@@ -20,15 +20,70 @@ SXX, SXY, SYY, QX, QY, WORK, VXX, VXY, VYX, VYY, TX, TY = range(12)
 ZONE_FIELDS = 12
 
 
-def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, conducting, kappa_per_rho, kappa,
-              side_conducting, gx, gy, zone, drho):
+@numba.njit(cache=True, inline="always")
+def _corners(f, j, i, ip):
+    """Node field f at the SW (j, i), SE (j, ip), NW (j+1, i) and NE (j+1, ip) corners of zone (j, i)."""
+    return f[j, i], f[j, ip], f[j + 1, i], f[j + 1, ip]
+
+
+@numba.njit(cache=True, inline="always")
+def _gradient(corners, dx, dy):
+    """Zone-centred (d/dx, d/dy) of a node field as first differences of its face-midpoint (two-node) averages."""
+    sw, se, nw, ne = corners
+    return ((ne + se) - (nw + sw)) / (2.0 * dx), ((ne + nw) - (se + sw)) / (2.0 * dy)
+
+
+@numba.njit(cache=True, inline="always")
+def _continuity(rho, cx, cy, j, i, im, iz_e, dx, dy):
+    """Step 1: d rho/dt = -div(rho v) of zone (j, i) from face fluxes rho v_perp (wall faces carry v = 0)."""
+    ny = rho.shape[0]
+    r = rho[j, i]
+    f_east = 0.5 * (r + rho[j, iz_e]) * 0.5 * (cx[1] + cx[3])
+    f_west = 0.5 * (rho[j, im] + r) * 0.5 * (cx[0] + cx[2])
+    f_north = 0.5 * (r + rho[min(j + 1, ny - 1), i]) * 0.5 * (cy[2] + cy[3])
+    f_south = 0.5 * (rho[max(j - 1, 0), i] + r) * 0.5 * (cy[0] + cy[1])
+    return -(f_east - f_west) / dx - (f_north - f_south) / dy
+
+
+@numba.njit(cache=True, inline="always")
+def _stress(r, ce, vxx, vxy, vyx, vyy, viscous, eta_per_rho, eta):
+    """Zone stress sigma = -rho e I + h [grad v + grad v^T - (div v) I], h = eta (or eta rho): (sxx, sxy, syy)."""
+    pressure = r * 0.25 * (ce[0] + ce[1] + ce[2] + ce[3])
+    sxx = -pressure
+    syy = -pressure
+    sxy = 0.0
+    if viscous:
+        h = eta * r if eta_per_rho else eta
+        sxx += h * (vxx - vyy)
+        syy += h * (vyy - vxx)
+        sxy = h * (vxy + vyx)
+    return sxx, sxy, syy
+
+
+@numba.njit(cache=True, inline="always")
+def _heat_flux(r, tx, ty, conducting, kappa_per_rho, kappa):
+    """Fourier heat flux Q = -k grad T of a zone, k = kappa (or kappa rho)."""
+    if not conducting:
+        return 0.0, 0.0
+    k = kappa * r if kappa_per_rho else kappa
+    return -k * tx, -k * ty
+
+
+def zone_pass(rho, vx, vy, e, grid, viscosity, conduction, gravity, zone, drho):
     """Steps 1 and 2: zone continuity rate, zone gradients, stress, heat flux and work grad v : sigma.
 
+    grid = (dx, dy, periodic, side_conducting), viscosity = (viscous, eta_per_rho, eta), conduction =
+    (conducting, kappa_per_rho, kappa), gravity = (gx, gy); the arrays written, zone and drho, are flat arguments
+    (numba loses prange writes to arrays unpacked from a tuple, tests/test_architecture.py).
     Returns the energy-budget rates: the heat entering the fluid through the floor, the ceiling, the left and the
     right wall (the first and last zone rows' Q_y dx, the first and last columns' Q_x dy when the sides conduct,
     each signed into the fluid; the names `heat_y_lower` ... of every solver's series) and the power of gravity,
     sum over zones of rho g . v dx dy (v the four-node average).
     """
+    dx, dy, periodic, side_conducting = grid
+    viscous, eta_per_rho, eta = viscosity
+    conducting, kappa_per_rho, kappa = conduction
+    gx, gy = gravity
     ny, nx = rho.shape
     heat_y_lower = 0.0
     heat_y_upper = 0.0
@@ -40,39 +95,14 @@ def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, condu
             ip = (i + 1) % nx if periodic else i + 1
             im = (i - 1) % nx if periodic else max(i - 1, 0)
             iz_e = (i + 1) % nx if periodic else min(i + 1, nx - 1)
-            # corners: SW (j, i), SE (j, ip), NW (j+1, i), NE (j+1, ip)
-            vx_sw, vx_se, vx_nw, vx_ne = vx[j, i], vx[j, ip], vx[j + 1, i], vx[j + 1, ip]
-            vy_sw, vy_se, vy_nw, vy_ne = vy[j, i], vy[j, ip], vy[j + 1, i], vy[j + 1, ip]
-            e_sw, e_se, e_nw, e_ne = e[j, i], e[j, ip], e[j + 1, i], e[j + 1, ip]
+            cx, cy, ce = _corners(vx, j, i, ip), _corners(vy, j, i, ip), _corners(e, j, i, ip)
+            drho[j, i] = _continuity(rho, cx, cy, j, i, im, iz_e, dx, dy)
+            vxx, vxy = _gradient(cx, dx, dy)
+            vyx, vyy = _gradient(cy, dx, dy)
+            tx, ty = _gradient(ce, dx, dy)
             r = rho[j, i]
-            # step 1: face fluxes rho v_perp (wall faces carry v = 0, hence no flux)
-            f_east = 0.5 * (r + rho[j, iz_e]) * 0.5 * (vx_se + vx_ne)
-            f_west = 0.5 * (rho[j, im] + r) * 0.5 * (vx_sw + vx_nw)
-            f_north = 0.5 * (r + rho[min(j + 1, ny - 1), i]) * 0.5 * (vy_nw + vy_ne)
-            f_south = 0.5 * (rho[max(j - 1, 0), i] + r) * 0.5 * (vy_sw + vy_se)
-            drho[j, i] = -(f_east - f_west) / dx - (f_north - f_south) / dy
-            # step 2: gradients from face-midpoint averages
-            vxx = ((vx_ne + vx_se) - (vx_nw + vx_sw)) / (2.0 * dx)
-            vxy = ((vx_ne + vx_nw) - (vx_se + vx_sw)) / (2.0 * dy)
-            vyx = ((vy_ne + vy_se) - (vy_nw + vy_sw)) / (2.0 * dx)
-            vyy = ((vy_ne + vy_nw) - (vy_se + vy_sw)) / (2.0 * dy)
-            tx = ((e_ne + e_se) - (e_nw + e_sw)) / (2.0 * dx)
-            ty = ((e_ne + e_nw) - (e_se + e_sw)) / (2.0 * dy)
-            pressure = r * 0.25 * (e_sw + e_se + e_nw + e_ne)
-            sxx = -pressure
-            syy = -pressure
-            sxy = 0.0
-            if viscous:
-                h = eta * r if eta_per_rho else eta
-                sxx += h * (vxx - vyy)
-                syy += h * (vyy - vxx)
-                sxy = h * (vxy + vyx)
-            qx = 0.0
-            qy = 0.0
-            if conducting:
-                k = kappa * r if kappa_per_rho else kappa
-                qx = -k * tx
-                qy = -k * ty
+            sxx, sxy, syy = _stress(r, ce, vxx, vxy, vyx, vyy, viscous, eta_per_rho, eta)
+            qx, qy = _heat_flux(r, tx, ty, conducting, kappa_per_rho, kappa)
             zone[SXX, j, i] = sxx
             zone[SXY, j, i] = sxy
             zone[SYY, j, i] = syy
@@ -85,7 +115,7 @@ def zone_pass(rho, vx, vy, e, dx, dy, periodic, viscous, eta_per_rho, eta, condu
             zone[VYY, j, i] = vyy
             zone[TX, j, i] = tx
             zone[TY, j, i] = ty
-            gravity_power += r * (gx * (vx_sw + vx_se + vx_nw + vx_ne) + gy * (vy_sw + vy_se + vy_nw + vy_ne)) \
+            gravity_power += r * (gx * (cx[0] + cx[1] + cx[2] + cx[3]) + gy * (cy[0] + cy[1] + cy[2] + cy[3])) \
                 * 0.25 * dx * dy
             if j == 0:
                 heat_y_lower += qy * dx
@@ -117,8 +147,11 @@ def _avg(zone, f, j, ie, iw):
     return 0.25 * (zone[f, j, ie] + zone[f, j, iw] + zone[f, j - 1, ie] + zone[f, j - 1, iw])
 
 
-def node_pass(rho, vx, vy, zone, dx, dy, periodic, side_conducting, gx, gy, dvx, dvy, de):
-    """Step 3: node divergences of stress and heat flux, advection and work from the four surrounding zones."""
+def node_pass(rho, vx, vy, zone, grid, gravity, dvx, dvy, de):
+    """Step 3: node divergences of stress and heat flux, advection and work from the four surrounding zones;
+    grid and gravity as for zone_pass."""
+    dx, dy, periodic, side_conducting = grid
+    gx, gy = gravity
     ny, nx = rho.shape
     ncol = vx.shape[1]
     for i in range(ncol):
