@@ -39,7 +39,7 @@ class Model:
     @property
     def density_geometry(self) -> tuple:
         """(kernel, norm, h) of the density sum."""
-        return (*self.density_weight, self.h)
+        return (*(self.density_weight or (self.kernel, self.norm)), self.h)
 
     @property
     def n(self) -> int:
@@ -103,10 +103,10 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     norm = normalisation(kernel, dim, h)
     setup = Setup(scene, kernel, norm, h)
     effects = active_effects(scene, setup)
-    transport = setup.term_weight("transport")
     return Model(dim=dim, kernel=kernel, h=h, norm=norm, skin=res.skin, mass=np.full(n_particles, mat.mass),
                  eos_kind=kind, eos_params=params, boundaries=boundaries_from_scene(scene),
                  continuity=res.density == "continuity", normalised=res.density == "normalised",
                  density_weight=setup.term_weight("density"),
-                 transport_weight=transport if res.transport_kernel else (-1, 0.0), effects=effects,
+                 transport_weight=setup.term_weight("transport") if res.transport_kernel else (-1, 0.0),
+                 effects=effects,
                  needs=frozenset().union(*(e.needs for e in effects)), frozen=frozen)
