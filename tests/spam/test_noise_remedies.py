@@ -65,7 +65,7 @@ def test_difference_pressure_feels_no_uniform_pressure_on_a_disordered_arrangeme
                   (0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), e0, 4.0, 1.0), a_symmetric, e_symmetric, e0, e0,
                   np.zeros((0, 0, 0)))
     a_difference, e_difference = np.zeros_like(v), np.zeros(rho.size)
-    pair_forms((x, v, e0, m, rho), (P, np.zeros((0, 0, 0)), False, e0, e0, e0), (nb, count), args, 0.0,
+    pair_forms((x, v, e0, m, rho), (P, np.zeros((0, 0, 0)), False, e0, e0, e0, (-1, 0.0)), (nb, count), args, 0.0,
                np.zeros(0, dtype=np.int64), a_difference, e_difference, e1, e1)
     assert np.abs(a_symmetric).max() > 0.02
     assert np.abs(a_difference).max() == 0.0
@@ -144,7 +144,7 @@ def test_difference_pressure_is_minus_the_pressure_gradient_over_density():
     P = 1.0 + eps * np.sin(k * x[:, 0])
     e0, e1 = np.zeros(0), np.zeros((0, 0))
     acc, e_dot = np.zeros_like(x), np.zeros(rho.size)
-    pair_forms((x, np.zeros_like(x), e0, m, rho), (P, np.zeros((0, 0, 0)), False, e0, e0, e0), (nb, count),
+    pair_forms((x, np.zeros_like(x), e0, m, rho), (P, np.zeros((0, 0, 0)), False, e0, e0, e0, (-1, 0.0)), (nb, count),
                (model.kernel, model.norm, model.h, rates.periodic, rates.length), 0.0, np.zeros(0, dtype=np.int64),
                acc, e_dot, e1, e1)
     expected = -eps * k * np.cos(k * x[:, 0]) / rho
@@ -159,7 +159,7 @@ def _difference_force(rates, model, f, P, v, correction, conservative=False):
     nb, count = rates.cells.build(x, x.shape[0])
     e0, e1 = np.zeros(0), np.zeros((0, 0))
     acc, e_dot = np.zeros_like(x), np.zeros(rho.size)
-    pair_forms((x, v, e0, model.mass, rho), (P, correction, conservative, e0, e0, e0), (nb, count),
+    pair_forms((x, v, e0, model.mass, rho), (P, correction, conservative, e0, e0, e0, (-1, 0.0)), (nb, count),
                (model.kernel, model.norm, model.h, rates.periodic, rates.length), 0.0, np.zeros(0, dtype=np.int64),
                acc, e_dot, e1, e1)
     return acc, e_dot
