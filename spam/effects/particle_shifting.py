@@ -47,11 +47,14 @@ SCHEMA = {
 
 
 @numba.njit(cache=True, parallel=True)
-def concentration_gradient(x, mass, rho, nb, count, kind, norm, h, periodic, length, clump, power, w_dp, squared,
-                           grad_C):
+def concentration_gradient(x, mass, rho, table, geometry, law, grad_C):
     """grad_C_i = sum_j (m_j / rho_j) [1 + clump (w_ij / w_dp)^power] grad_i w_ij, the direction a particle
     is shifted away from (images and wall particles included as neighbours); `squared`: the transport-velocity
-    weight sum_j (V_i^2 + V_j^2) / m_i grad_i w_ij instead."""
+    weight sum_j (V_i^2 + V_j^2) / m_i grad_i w_ij instead. table = (nb, count), geometry = (kernel, norm, h,
+    periodic, length), law = (clump, power, w_dp, squared), read-only; grad_C, written, stays a flat argument."""
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
+    clump, power, w_dp, squared = law
     n, dim = grad_C.shape
     for i in numba.prange(n):
         dx = np.empty(dim)
@@ -113,8 +116,8 @@ class ParticleShifting(Effect):
         N = ev.N
         grad_C = np.empty((N, ev.D))
         _, _, h, periodic, length = ev.geometry
-        concentration_gradient(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *self.weight, h, periodic, length,
-                               self.clump, self.power, self.w_dp, self.transport, grad_C)
+        concentration_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, h, periodic, length),
+                               (self.clump, self.power, self.w_dp, self.transport), grad_C)
         if self.transport:
             return -self.p_b_dt * grad_C
         return -(self.beta * self.h * ev.sound[:N])[:, None] * grad_C
