@@ -10,11 +10,14 @@ the solver's state, and `Flow.measure` compares the final state with the known s
 * heat mode and sound wave: the eigenvalues s of the linearised Navier-Stokes-Fourier equations of an ideal gas
   for a mode exp(i k x + s t), `linear_modes` (the real root is the entropy mode, the complex pair the sound);
 * Couette and Poiseuille: the steady profiles 2 U y / H - U and g y (H - y) / (2 nu);
-* conducting rest state: at rest with the linear temperature and the heat flux kappa Delta T / H [book 5.10].
+* conducting rest state: at rest with the linear temperature and the heat flux kappa Delta T / H [book 5.10];
+* lid-driven cavity at Re = 100: no closed form; Ghia, Ghia & Shin's (1982) centreline velocities and primary
+  vortex (data/reference/ghia-1982-re100.json), where the particles must put a vortex's centre.
 """
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -22,6 +25,7 @@ from typing import Callable
 import numpy as np
 
 SCENES = Path(__file__).resolve().parents[2] / "data" / "scenes"
+GHIA = Path(__file__).resolve().parents[2] / "data" / "reference" / "ghia-1982-re100.json"
 
 from comparisons.walls import WALLS, wall_choice
 
@@ -244,8 +248,8 @@ def poiseuille_measure(flow, run) -> dict:
             "exact": exact, "profile_l2": float(profile)}
 
 
-def rest_state_start(flow, scene, y, model, rates):
-    pass  # the scene's own start: at rest, uniform density, linear temperature
+def scene_start(flow, scene, y, model, rates):
+    pass  # the scene's own start: the rest state's linear temperature, the cavity at rest
 
 
 def rest_state_measure(flow, run) -> dict:
@@ -266,6 +270,49 @@ def rest_state_measure(flow, run) -> dict:
             "spurious_speed": speed / np.sqrt(abs(Tb - Tt)), "temperature_deviation": float(deviation)}
 
 
+def _vortex_centre(sampler, v, L: float, h: float, m: int):
+    """The primary vortex of the f0-averaged flow on an m x m mesh of cell centres: the point of least speed more
+    than h from every wall (placed by a parabola through its mesh neighbours, in L) and the stream function
+    psi = int_0^y u dy' there (psi = 0 on the floor), over U L."""
+    centres = (np.arange(m) + 0.5) / m
+    X, Y = np.meshgrid(centres * L, centres * L, indexing="ij")
+    points = np.column_stack([X.ravel(), Y.ravel()])
+    u, w = (sampler.average(points, v[:, a]).reshape(m, m) for a in (0, 1))
+    speed = np.where((np.minimum(X, L - X) > h) & (np.minimum(Y, L - Y) > h), u * u + w * w, np.inf)
+    i, j = np.unravel_index(int(np.argmin(speed)), speed.shape)
+
+    def vertex(a, b, c):  # offset of the parabola's vertex through (-1, a), (0, b), (1, c)
+        return 0.5 * (a - c) / (a - 2.0 * b + c)
+
+    di, dj = vertex(*speed[i - 1:i + 2, j]), vertex(*speed[i, j - 1:j + 2])
+    psi = (np.cumsum(u[i], axis=0) - 0.5 * u[i]) * (L / m)
+    return (i + 0.5 + di) / m, (j + 0.5 + dj) / m, float(np.interp(j + dj, np.arange(m), psi))
+
+
+def cavity_measure(flow, run) -> dict:
+    """Against Ghia et al. (1982) at Re = 100: the RMS over their interior points of the f0-averaged u along the
+    vertical centreline and v along the horizontal one, over the lid speed U (`error`: both lines together); and
+    the primary vortex (`_vortex_centre`), its distance from theirs in L (their centre is given
+    to their grid's 1/128) and its stream function against theirs."""
+    from spam.interpolation import ParticleSampler
+
+    scene, L = run.scene, _height(run.scene)
+    U = scene.boundaries.y_upper.wall_velocity[0]
+    ghia = json.loads(GHIA.read_text(encoding="utf-8"))
+    sampler = ParticleSampler(run.rates, run.y, run.t)
+    v = sampler.sources()[1]
+    yu, u_ref = (np.asarray(ghia["u_vertical_centreline"][k])[1:-1] for k in ("y", "u"))
+    xv, v_ref = (np.asarray(ghia["v_horizontal_centreline"][k])[1:-1] for k in ("x", "v"))
+    u = sampler.average(np.column_stack([np.full_like(yu, 0.5 * L), yu * L]), v[:, 0]) / U
+    w = sampler.average(np.column_stack([xv * L, np.full_like(xv, 0.5 * L)]), v[:, 1]) / U
+    x0, y0, psi = _vortex_centre(sampler, v, L, scene.resolution.h, 4 * int(round(L / scene.initial.spacing)))
+    vortex = ghia["primary_vortex"]
+    return {"error": float(np.sqrt(np.mean(np.concatenate([u - u_ref, w - v_ref]) ** 2))),
+            "u_error": float(np.sqrt(np.mean((u - u_ref) ** 2))), "v_error": float(np.sqrt(np.mean((w - v_ref) ** 2))),
+            "centre_x": x0, "centre_y": y0, "centre_offset": float(np.hypot(x0 - vortex["x"], y0 - vortex["y"])),
+            "stream_function_error": psi / (U * L) / vortex["stream_function"] - 1.0}
+
+
 FLOWS = {flow.name: flow for flow in (
     Flow("shear-wave", "verify-shear-wave", 32, ("effects.viscosity.nu", "time.t_end"), (32, 48, 64),
          (16, 24, 32), shear_wave_start, shear_wave_measure, amplitude=0.1),
@@ -280,6 +327,8 @@ FLOWS = {flow.name: flow for flow in (
          on_profile(poiseuille_profile), poiseuille_measure, walls=WALLS, amplitude=0.05, scaled_axes=(1,),
          gravity_scaled=True),
     Flow("rest-state", "verify-rest-state", 25, ("effects.viscosity.nu", "effects.heat_conduction.D_T", "time.t_end"),
-         (25, 37, 50), (12, 18, 25), rest_state_start, rest_state_measure, walls=WALLS, amplitude=0.0,
+         (25, 37, 50), (12, 18, 25), scene_start, rest_state_measure, walls=WALLS, amplitude=0.0,
          gravity_scaled=True),
+    Flow("cavity", "verify-cavity", 32, ("effects.viscosity.nu", "time.t_end"), (24, 32, 48), (16, 24, 32),
+         scene_start, cavity_measure, walls=("dynamic",), amplitude=0.1),
 )}

@@ -14,12 +14,13 @@ from comparisons.verify.sweep import verify
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
-    """One quick sweep, shared: every flow with the recommended scheme (dynamic walls), the book's scheme and the
-    gradient-form transport under the difference pressure on the periodic flows, and the other wall rules on
-    Couette flow."""
+    """One quick sweep, shared: every flow but the cavity with the recommended scheme (dynamic walls), the book's
+    scheme and the gradient-form transport under the difference pressure on the periodic flows, and the other
+    wall rules on Couette flow."""
     out = tmp_path_factory.mktemp("verify")
     rows = []
-    rows += verify(tuple(FLOWS), ("recommended",), ("fixed",), quick=True, walls=("dynamic",), out=out,
+    wall_and_periodic = tuple(name for name in FLOWS if name != "cavity")  # the cavity has its own test below
+    rows += verify(wall_and_periodic, ("recommended",), ("fixed",), quick=True, walls=("dynamic",), out=out,
                    echo=lambda *_: None, progress=False)["rows"]
     rows += verify(("shear-wave", "heat-mode"), ("book", "difference-pressure"), ("fixed",), quick=True, out=out,
                    echo=lambda *_: None, progress=False)["rows"]
