@@ -97,7 +97,10 @@ def _remote(threads: int, task, args):
 
         numba.set_num_threads(threads)
     lines: list[str] = []
-    return task(*args, echo=lines.append), lines
+    try:
+        return task(*args, echo=lines.append), lines
+    except KeyboardInterrupt:  # stopped by its sweep, its checkpoint written: an error of the task, not the worker's
+        raise RuntimeError("the run was stopped by its sweep") from None
 
 
 def _stop_on_sigterm():
@@ -148,7 +151,8 @@ def _on_processes(ex: Executor, task, args):
 def _on_dask(ex: Executor, task, args):
     """On the cluster at ex.scheduler, else on a LocalCluster of ex.workers processes on this machine (loopback
     only, no dashboard). A worker that dies is replaced and its run given to another worker (Dask's
-    allowed-failures), which resumes it from the run's checkpoint through the sweep's store."""
+    allowed-failures), which resumes it from the run's checkpoint through the sweep's store. A Ctrl-C or SIGTERM of
+    the main process stops the runs going on, each with its checkpoint (`_stop_dask_runs`), before it goes on up."""
     import logging
 
     from distributed import Client, LocalCluster, as_completed
@@ -159,11 +163,16 @@ def _on_dask(ex: Executor, task, args):
         cluster = LocalCluster(n_workers=min(ex.workers, len(args)) or 1, threads_per_worker=1, processes=True,
                                host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
+    futures = []
     try:
+        client.run(_clear_stop)  # a worker of a running cluster may have been stopped by an earlier sweep
         futures = [client.submit(_remote, ex.threads, task, a, pure=False) for a in args]
         index = {f.key: i for i, f in enumerate(futures)}
         for future in as_completed(futures):
             yield index[future.key], future.result()
+    except (KeyboardInterrupt, GeneratorExit):
+        _stop_dask_runs(client, futures)
+        raise
     finally:
         client.close()
         if cluster is not None:
@@ -214,3 +223,24 @@ def executor_of(kind: str | None, workers: int | None, threads: int, scheduler: 
         raise OptionError(f"options --workers {workers} x --threads {threads} = {workers * threads} threads exceed "
                           f"the {cores} cores of this machine; allowed: --workers x --threads <= {cores}")
     return Executor(kind, workers, threads, None)
+
+
+def _clear_stop():
+    from spam.core.result.driver import STOP
+
+    STOP.clear()
+
+
+def _stop_dask_runs(client, futures, timeout: float = 120.0) -> None:
+    """Stop the sweep's runs on the cluster: `request_stop` in every worker, so each run going on stops before its
+    next step with its state and checkpoint (and one that starts after stops at its first), waiting up to
+    `timeout` s for them to end."""
+    from distributed import wait
+
+    from spam.core.result.driver import request_stop
+
+    client.run(request_stop)
+    try:
+        wait(futures, timeout=timeout)
+    except TimeoutError:  # a run that did not stop in time resumes from its last periodic checkpoint
+        pass

@@ -187,9 +187,11 @@ def test_a_sweep_whose_worker_is_killed_resumes(tmp_path, grid, one_thread, kind
     np.testing.assert_equal(_measures(whole["rows"]), _measures(resumed["rows"]))
 
 
-def test_a_stopped_sweep_on_processes_stops_its_runs_with_their_checkpoints(tmp_path, grid):
-    """SIGTERM (or Ctrl-C) to `spamcv compare --executor processes` while its run goes on: the main process stops
-    the worker's run, which writes its state and checkpoint (status interrupted), and exits 130 with the run in
+@pytest.mark.parametrize("kind", ["processes", "dask"])
+def test_a_stopped_sweep_stops_its_runs_with_their_checkpoints(tmp_path, grid, kind):
+    """SIGTERM (or Ctrl-C) to `spamcv compare --executor processes|dask` while its run goes on: the main process
+    stops the worker's run (SIGTERM to a pool's process; `request_stop` in a Dask worker, whose runs go on outside
+    its main thread), which writes its state and checkpoint (status interrupted), and exits 130 with the run in
     OUT.failed; run again, the comparison resumes that run from its checkpoint."""
     import subprocess
     import sys
@@ -200,7 +202,7 @@ def test_a_stopped_sweep_on_processes_stops_its_runs_with_their_checkpoints(tmp_
     out = tmp_path / "out"
     rb.write_cache(grid, out / "cache")
     argv = [sys.executable, "-m", "comparisons.cli", "compare", "rayleigh-benard", "--quick", "--N", "1250",
-            "--t-end", "60", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", "processes",
+            "--t-end", "60", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", kind,
             "--workers", "1", "--overwrite", "--out", str(out)]
     env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
     proc = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)

@@ -55,6 +55,17 @@ class Schedule:
     label: str = ""
 
 
+#: set by `request_stop`: every time loop of this process stops before its next step, as at Ctrl-C
+STOP = threading.Event()
+
+
+def request_stop() -> None:
+    """Stop every run of this process before its next step as Ctrl-C does (state, series and checkpoint written,
+    status interrupted), from any thread: how a sweep stops the runs of workers whose threads no signal reaches
+    (a Dask worker runs its tasks outside its main thread)."""
+    STOP.set()
+
+
 class _Clock:
     """Wall time of this run (plus what a resumed run had used), and when the last flush and checkpoint were."""
 
@@ -72,8 +83,8 @@ def run_steps(result: Result, stepper: Stepper, schedule: Schedule) -> Result:
 
     At every observation `health()` judges the state just reached; on a problem the last healthy state is saved
     with tag 'last_good', the result is written with status 'blown-up' and SimulationError says where and when.
-    Ctrl-C saves the state of the last finished step (tag 'interrupted') and a checkpoint, and writes everything so
-    far (status 'interrupted') before re-raising."""
+    Ctrl-C (or `request_stop`) saves the state of the last finished step (tag 'interrupted') and a checkpoint, and
+    writes everything so far (status 'interrupted') before re-raising."""
     from tqdm import tqdm
 
     first, n_steps = schedule.first_step, schedule.n_steps
@@ -90,6 +101,8 @@ def run_steps(result: Result, stepper: Stepper, schedule: Schedule) -> Result:
     done = first
     try:
         for step in range(first + 1, n_steps + 1):
+            if STOP.is_set():
+                raise KeyboardInterrupt
             problem = _advance(stepper)
             done = step
             bar.update(1)
