@@ -129,3 +129,17 @@ def test_linear_modes_are_the_textbook_limits():
     s, _ = linear_modes(k, 1.0, T0, gamma, nu, D_T)
     assert -s[1].real == pytest.approx(0.5 * k * k * (nu + (gamma - 1.0) * D_T / gamma), rel=1e-2)
     assert -s[0].real == pytest.approx(D_T * k * k / gamma, rel=1e-2)
+
+
+def test_cavity_vortex_sits_where_ghia_puts_it():
+    """The lid-driven cavity at Re = 100 (data/scenes/verify-cavity.toml) with the particle shifting on the
+    corrected pressure, at n = 16 (h = 3/16 of the cavity): the centreline velocities within 2 % of the lid speed
+    of Ghia, Ghia & Shin's (1982) and the primary vortex within 0.03 L of their centre (measured 1.4 % and
+    0.019 L; without the shifting the same run is 12 % off, the vortex not found)."""
+    from comparisons.verify.sweep import run_case
+
+    row = run_case(FLOWS["cavity"], 16, 3.0, "recommended+gradient-correction+shifting", "dynamic")
+    assert row["status"] == "finished"
+    assert row["error"] < 0.02 and max(row["u_error"], row["v_error"]) < 0.025
+    assert row["centre_offset"] < 0.03
+    assert abs(row["stream_function_error"]) < 0.1
