@@ -278,8 +278,9 @@ def _vortex_centre(sampler, v, L: float, h: float, m: int):
     X, Y = np.meshgrid(centres * L, centres * L, indexing="ij")
     points = np.column_stack([X.ravel(), Y.ravel()])
     u, w = (sampler.average(points, v[:, a]).reshape(m, m) for a in (0, 1))
-    speed = np.where((np.minimum(X, L - X) > h) & (np.minimum(Y, L - Y) > h), u * u + w * w, np.inf)
-    i, j = np.unravel_index(int(np.argmin(speed)), speed.shape)
+    speed = u * u + w * w
+    inside = (np.minimum(X, L - X) > h) & (np.minimum(Y, L - Y) > h)
+    i, j = np.unravel_index(int(np.argmin(np.where(inside, speed, np.inf))), speed.shape)
 
     def vertex(a, b, c):  # offset of the parabola's vertex through (-1, a), (0, b), (1, c)
         return 0.5 * (a - c) / (a - 2.0 * b + c)
