@@ -271,23 +271,27 @@ def rest_state_measure(flow, run) -> dict:
 
 
 def _vortex_centre(sampler, v, L: float, h: float, m: int):
-    """The primary vortex of the f0-averaged flow on an m x m mesh of cell centres: the point of least speed more
-    than h from every wall (placed by a parabola through its mesh neighbours, in L) and the stream function
-    psi = int_0^y u dy' there (psi = 0 on the floor), over U L."""
+    """The primary vortex of the f0-averaged flow on an m x m mesh of cell centres: the point of least speed within
+    h of the minimum of the stream function psi = int_0^y u dy' (psi = 0 on the floor; sought more than h from
+    every wall, as the averaged u near the lid does not carry the flux across a vertical line to the precision of
+    psi's minimum), placed by a parabola through its mesh neighbours; (x, y) in L and psi there over U L. The least
+    speed, not psi's minimum, places it: psi from u alone moves with the averaged field's small divergence."""
     centres = (np.arange(m) + 0.5) / m
     X, Y = np.meshgrid(centres * L, centres * L, indexing="ij")
     points = np.column_stack([X.ravel(), Y.ravel()])
     u, w = (sampler.average(points, v[:, a]).reshape(m, m) for a in (0, 1))
-    speed = u * u + w * w
+    psi = (np.cumsum(u, axis=1) - 0.5 * u) * (L / m)
     inside = (np.minimum(X, L - X) > h) & (np.minimum(Y, L - Y) > h)
-    i, j = np.unravel_index(int(np.argmin(np.where(inside, speed, np.inf))), speed.shape)
+    i, j = np.unravel_index(int(np.argmin(np.where(inside, psi, np.inf))), psi.shape)
+    speed = u * u + w * w
+    near = np.hypot(X - X[i, j], Y - Y[i, j]) < h
+    i, j = np.unravel_index(int(np.argmin(np.where(near, speed, np.inf))), speed.shape)
 
     def vertex(a, b, c):  # offset of the parabola's vertex through (-1, a), (0, b), (1, c)
         return 0.5 * (a - c) / (a - 2.0 * b + c)
 
     di, dj = vertex(*speed[i - 1:i + 2, j]), vertex(*speed[i, j - 1:j + 2])
-    psi = (np.cumsum(u[i], axis=0) - 0.5 * u[i]) * (L / m)
-    return (i + 0.5 + di) / m, (j + 0.5 + dj) / m, float(np.interp(j + dj, np.arange(m), psi))
+    return (i + 0.5 + di) / m, (j + 0.5 + dj) / m, float(psi[i, j])
 
 
 def cavity_measure(flow, run) -> dict:
