@@ -17,8 +17,10 @@ velocity down the gradient of the particle concentration C_i = sum_j V_j w_ij (V
 The particles then no longer move with the material, so every particle value phi is corrected by its
 convective change, d phi_i/dt += dv_i . grad phi_i (the arbitrary Lagrangian-Eulerian form; Oger et al.,
 J. Comput. Phys. 313, 2016), for the velocity and, for an ideal gas, the internal energy (grad e = c_v grad T).
-The density is summed at the new positions, so the mass moves with the particles (exactly conserved in total,
-diffused locally by O(dv)). What it gives up: the corrections are not pairwise antisymmetric, so linear
+A summed density is summed at the new positions, so the mass moves with the particles (exactly conserved in
+total, diffused locally by O(dv)); an integrated one (resolution.density = "continuity") gets the same
+correction, d rho_i/dt += dv_i . grad rho_i with grad rho_i = sum_j V_j (rho_j - rho_i) grad_i w_ij, so the
+shift resamples the density field instead of carrying it. What it gives up: the corrections are not pairwise antisymmetric, so linear
 momentum and energy are conserved only to O(dv grad phi), not to round-off; at a free surface (no images) the
 concentration gradient pushes particles outwards, so shifting needs walls or periodic boundaries.
 """
@@ -73,6 +75,27 @@ def concentration_gradient(x, mass, rho, table, geometry, law, grad_C):
         grad_C[i, :] = g
 
 
+@numba.njit(cache=True, parallel=True)
+def density_gradient(x, mass, rho, table, geometry, grad_rho):
+    """grad_rho_i = sum_j (m_j / rho_j) (rho_j - rho_i) grad_i w_ij, the difference form [book 3.12] (zero for a
+    uniform density; images carry their twins' density). table = (nb, count), geometry = (kernel, norm, h,
+    periodic, length), read-only; grad_rho, written, stays a flat argument."""
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
+    n, dim = grad_rho.shape
+    for i in numba.prange(n):
+        dx = np.empty(dim)
+        g = np.zeros(dim)
+        for k in range(count[i]):
+            j = nb[i, k]
+            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
+            _, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+            f = mass[j] / rho[j] * (rho[j] - rho[i]) * dw_r
+            for a in range(dim):
+                g[a] += f * dx[a]
+        grad_rho[i, :] = g
+
+
 class ParticleShifting(Effect):
     """Shifting velocity down the particle-concentration gradient, dv = -beta h c grad C, with the convective
     corrections dv . grad of v and e (Lind et al. 2012; delta+-SPH, Sun et al. 2017); beyond the book, against the
@@ -101,10 +124,11 @@ class ParticleShifting(Effect):
         if (p.law == "tvf") != (p.background_pressure > 0):
             raise SceneError(f"key 'effects.particle_shifting.background_pressure' = {p.background_pressure!r}: the "
                              f"tvf law needs one > 0, the other laws none (law = {p.law!r})")
-        if scene.resolution.density == "continuity":
-            raise SceneError("key 'resolution.density' = 'continuity' with effect 'particle_shifting': the shift "
-                             "moves particles without correcting their integrated density (no dv . grad rho term), "
-                             "which the Rayleigh-Benard convection turned into a 36 % KE error (README); use "
+        if scene.resolution.density == "continuity" and not p.convective_correction:
+            raise SceneError("key 'resolution.density' = 'continuity' with effect 'particle_shifting' and "
+                             "convective_correction = false: the shift would move particles without correcting "
+                             "their integrated density (no dv . grad rho term), which the Rayleigh-Benard "
+                             "convection turned into a 36 % KE error (README); keep the correction, or use "
                              "'summation', which sums the density at the shifted positions")
         if "sheared" in kinds or "open" in kinds:
             raise SceneError(f"effect 'particle_shifting' pushes particles out through a free surface and is not "
@@ -130,6 +154,11 @@ class ParticleShifting(Effect):
             ev.acc += convective(shift, ev.grad_v)
             if ev.rates.col_e >= 0:
                 ev.e_dot += ev.model.cv * convective(shift, ev.grad_T)
+            if ev.rates.col_rho >= 0:
+                grad_rho = np.empty((ev.N, ev.D))
+                density_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, *ev.geometry[2:]),
+                                 grad_rho)
+                ev.rho_dot += convective(shift, grad_rho)
 
 
 def convective(dv, grad):

@@ -143,3 +143,18 @@ def test_cavity_vortex_sits_where_ghia_puts_it():
     assert row["error"] < 0.02 and max(row["u_error"], row["v_error"]) < 0.025
     assert row["centre_offset"] < 0.03
     assert abs(row["stream_function_error"]) < 0.1
+
+
+def test_shifting_resamples_an_integrated_density():
+    """The heat mode (an isobaric density mode) under the shifting: a summed density moves with the shifted
+    particles and the mode decays 17 % too slowly at n = 24; an integrated density with the shift's dv . grad rho
+    correction stays in place, so its error is the continuity density's own without any shifting (both +2.5 %)."""
+    from comparisons.verify.sweep import run_case
+
+    def error(remedy):
+        return run_case(FLOWS["heat-mode"], 24, 3.0, remedy, None)["error"]
+
+    carried, resampled, unshifted = (error(r) for r in ("recommended+shifting", "recommended+shifting+continuity",
+                                                         "recommended+continuity"))
+    assert carried < -0.1
+    assert abs(resampled - unshifted) < 1e-3 and abs(resampled) < 0.03

@@ -63,12 +63,16 @@ def test_the_transport_velocity_needs_its_background_pressure():
 
 
 def test_shifting_refuses_an_integrated_density_it_would_not_carry():
-    """The shift moves particles without a dv . grad rho correction of an integrated density: at N = 5000 the
-    Rayleigh-Benard rolls lost 36 % of their KE that way (README), so the combination is refused, naming the key."""
-    d = fluid(n=8, effects={"pressure": {}, "particle_shifting": {}})
+    """Without its convective corrections the shift moves particles without a dv . grad rho correction of an
+    integrated density: at N = 5000 the Rayleigh-Benard rolls lost 36 % of their KE that way (README), so the
+    combination is refused, naming the key; with the corrections it is a scene."""
+    d = fluid(n=8, effects={"pressure": {}, "particle_shifting": {"convective_correction": False}})
     d["resolution"]["density"] = "continuity"
-    with pytest.raises(SceneError, match="'resolution.density' = 'continuity' with effect 'particle_shifting'"):
+    with pytest.raises(SceneError, match="'resolution.density' = 'continuity' with effect 'particle_shifting' and "
+                                         "convective_correction = false"):
         load_scene(d)
+    d["effects"]["particle_shifting"]["convective_correction"] = True
+    assert load_scene(d).resolution.density == "continuity"
 
 
 def test_the_new_remedies_are_scene_settings():
