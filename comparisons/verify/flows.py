@@ -71,6 +71,7 @@ class Flow:
     amplitude: float = 0.1
     scaled_axes: tuple = (0, 1)  # box axes that grow with n
     gravity_scaled: bool = False  # g ~ 1/s: g H fixed (book scaling), or Poiseuille's g ~ nu / H^2
+    also_ordered: tuple = ()  # measures besides the error whose observed order the sweep reports
 
     def scene(self, n: int, h_dx: float, remedy: str = "book", walls: str | None = None):
         """The flow's scene at lattice size n with h/dx, the named particle scheme and wall rule."""
@@ -335,5 +336,6 @@ FLOWS = {flow.name: flow for flow in (
          (25, 37, 50), (12, 18, 25), scene_start, rest_state_measure, walls=WALLS, amplitude=0.0,
          gravity_scaled=True),
     Flow("cavity", "verify-cavity", 32, ("effects.viscosity.nu", "time.t_end"), (24, 32, 48), (16, 24, 32),
-         scene_start, cavity_measure, walls=("dynamic",), amplitude=0.1),
+         scene_start, cavity_measure, walls=("dynamic",), amplitude=0.1,
+         also_ordered=("centre_offset", "stream_function_error")),
 )}

@@ -67,7 +67,8 @@ def _key(row) -> tuple:
 
 
 def orders(rows: list[dict]) -> list[dict]:
-    """Observed order of |error| in n (n ~ 1/dx ~ N^(1/2)) per flow, remedy, wall rule and path."""
+    """Observed order of |error| in n (n ~ 1/dx ~ N^(1/2)) per flow, remedy, wall rule and path, and of each
+    measure the flow lists in `also_ordered` (`<measure>_order`, `<measure>_order_sigma`)."""
     groups: dict[tuple, list] = {}
     for r in rows:
         groups.setdefault((r["flow"], r["remedy"], r["walls"], r["path"]), []).append(r)
@@ -80,6 +81,9 @@ def orders(rows: list[dict]) -> list[dict]:
                     "errors": " ".join(f"{r['error']:+.3g}" for r in rs),
                     "order": fit["order"], "order_sigma": fit["order_sigma"], "converges": fit["converges"],
                     "crosses_zero": fit["crosses_zero"], "wall_seconds": sum(r.get("wall_seconds", 0.0) for r in rs)})
+        for measure in FLOWS[flow].also_ordered:
+            fit = observed_order([r["n"] for r in rs], [r.get(measure, math.nan) for r in rs])
+            out[-1].update({f"{measure}_order": fit["order"], f"{measure}_order_sigma": fit["order_sigma"]})
     return out
 
 
