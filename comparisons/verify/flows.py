@@ -72,6 +72,7 @@ class Flow:
     scaled_axes: tuple = (0, 1)  # box axes that grow with n
     gravity_scaled: bool = False  # g ~ 1/s: g H fixed (book scaling), or Poiseuille's g ~ nu / H^2
     also_ordered: tuple = ()  # measures besides the error whose observed order the sweep reports
+    samples: int = 1  # states a steady flow is measured on, evenly over the last fifth of the run
 
     def scene(self, n: int, h_dx: float, remedy: str = "book", walls: str | None = None):
         """The flow's scene at lattice size n with h/dx, the named particle scheme and wall rule."""
@@ -104,7 +105,8 @@ class Flow:
 @dataclass
 class Run:
     """What a measure needs of a finished run: its scene, the states at the start and the end, the model and
-    right-hand side, the run time t and the diagnostic series."""
+    right-hand side, the run time t, the diagnostic series, and the states sampled over the run's last part
+    (`Flow.samples`; the end state alone by default)."""
 
     scene: object
     y0: np.ndarray
@@ -113,6 +115,7 @@ class Run:
     rates: object
     t: float
     series: dict
+    samples: tuple = ()
 
 
 # ---- the known solutions: initial states and measures --------------------------------------------------
@@ -296,27 +299,35 @@ def _vortex_centre(sampler, v, L: float, h: float, m: int):
 
 
 def cavity_measure(flow, run) -> dict:
-    """Against Ghia et al. (1982) at Re = 100: the RMS over their interior points of the f0-averaged u along the
-    vertical centreline and v along the horizontal one, over the lid speed U (`error`: both lines together); and
-    the primary vortex (`_vortex_centre`), its distance from theirs in L (their centre is given
-    to their grid's 1/128) and its stream function against theirs."""
+    """Against Ghia et al. (1982) at Re = 100, on the f0-averaged flow of each sampled state (the particle flow's
+    own unsteadiness averaged out): the RMS over their interior points of the mean u along the vertical centreline
+    and of the mean v along the horizontal one, over the lid speed U (`error`: both lines together); the primary
+    vortex's mean place (`_vortex_centre`), its distance from theirs in L (their centre is given to their grid's
+    1/128) and the spread of its place over the samples, and its mean stream function against theirs."""
     from spam.interpolation import ParticleSampler
 
     scene, L = run.scene, _height(run.scene)
     U = scene.boundaries.y_upper.wall_velocity[0]
     ghia = json.loads(GHIA.read_text(encoding="utf-8"))
-    sampler = ParticleSampler(run.rates, run.y, run.t)
-    v = sampler.sources()[1]
     yu, u_ref = (np.asarray(ghia["u_vertical_centreline"][k])[1:-1] for k in ("y", "u"))
     xv, v_ref = (np.asarray(ghia["v_horizontal_centreline"][k])[1:-1] for k in ("x", "v"))
-    u = sampler.average(np.column_stack([np.full_like(yu, 0.5 * L), yu * L]), v[:, 0]) / U
-    w = sampler.average(np.column_stack([xv * L, np.full_like(xv, 0.5 * L)]), v[:, 1]) / U
-    x0, y0, psi = _vortex_centre(sampler, v, L, scene.resolution.h, 4 * int(round(L / scene.initial.spacing)))
+    m = 4 * int(round(L / scene.initial.spacing))
+    u, w, centres = [], [], []
+    for y in run.samples or (run.y,):
+        sampler = ParticleSampler(run.rates, y, run.t)
+        v = sampler.sources()[1]
+        u.append(sampler.average(np.column_stack([np.full_like(yu, 0.5 * L), yu * L]), v[:, 0]) / U)
+        w.append(sampler.average(np.column_stack([xv * L, np.full_like(xv, 0.5 * L)]), v[:, 1]) / U)
+        centres.append(_vortex_centre(sampler, v, L, scene.resolution.h, m))
+    u, w = np.mean(u, axis=0), np.mean(w, axis=0)
+    x0, y0, psi = np.mean(centres, axis=0)
+    spread = float(np.sqrt(np.mean(np.sum((np.asarray(centres)[:, :2] - (x0, y0)) ** 2, axis=1))))
     vortex = ghia["primary_vortex"]
     return {"error": float(np.sqrt(np.mean(np.concatenate([u - u_ref, w - v_ref]) ** 2))),
             "u_error": float(np.sqrt(np.mean((u - u_ref) ** 2))), "v_error": float(np.sqrt(np.mean((w - v_ref) ** 2))),
-            "centre_x": x0, "centre_y": y0, "centre_offset": float(np.hypot(x0 - vortex["x"], y0 - vortex["y"])),
-            "stream_function_error": psi / (U * L) / vortex["stream_function"] - 1.0}
+            "centre_x": float(x0), "centre_y": float(y0),
+            "centre_offset": float(np.hypot(x0 - vortex["x"], y0 - vortex["y"])), "centre_spread": spread,
+            "stream_function_error": float(psi / (U * L) / vortex["stream_function"] - 1.0)}
 
 
 FLOWS = {flow.name: flow for flow in (
@@ -337,5 +348,5 @@ FLOWS = {flow.name: flow for flow in (
          gravity_scaled=True),
     Flow("cavity", "verify-cavity", 32, ("effects.viscosity.nu", "time.t_end"), (24, 32, 48), (16, 24, 32),
          scene_start, cavity_measure, walls=("dynamic",), amplitude=0.1,
-         also_ordered=("centre_offset", "stream_function_error")),
+         also_ordered=("centre_offset", "stream_function_error"), samples=8),
 )}

@@ -45,16 +45,49 @@ def run_case(flow, n: int, h_dx: float, remedy: str, walls: str | None) -> dict:
 
     row = {"flow": flow.name, "remedy": remedy, "walls": walls or "periodic", "n": n, "h_dx": h_dx}
     try:
-        result = solver.run(scene, out_dir=None, progress=False, state_factory=factory)
+        result, samples = _run_sampled(scene, flow.samples, factory)
     except SimulationError as exc:
         return {**row, "error": math.nan, "status": f"blown-up: {exc}"}
     t = solver.steps_of(scene) * scene.time.dt
-    run = Run(scene, start["y"], result.state, result.model, result.rates, t, result.series)
+    run = Run(scene, start["y"], result.state, result.model, result.rates, t, result.series, samples)
     measures = flow.measure(flow, run)
     return {**row, "N": result.model.n_mobile, "neighbours": float(np.mean(result.series["neighbours"])),
             **{k: float(v) for k, v in measures.items()}, "t": t, "steps": solver.steps_of(scene),
             "wall_seconds": result.wall_seconds,
             "particle_updates_per_second": result.counters["particle_updates_per_second"], "status": "finished"}
+
+
+def _run_sampled(scene, samples: int, factory):
+    """The scene's run and, for samples > 1, the states at `samples` even steps over its last fifth (the run made
+    in pieces, each continuing from the last one's state; the series and the wall time are the pieces' together)."""
+    from spam import solver
+
+    if samples <= 1:
+        return solver.run(scene, out_dir=None, progress=False, state_factory=factory), ()
+    steps = solver.steps_of(scene)
+    window = steps // 5 // samples * samples
+    ends = [steps - window + k * window // samples for k in range(samples + 1)]
+    state, states, wall, series = {}, [], 0.0, {}
+
+    def resumed(sc):
+        if not state:
+            return factory(sc)
+        y, model, rates = solver.initial_state(sc)
+        y[:] = state["y"]
+        return y, model, rates
+
+    for before, end in zip([0, *ends[:-1]], ends):
+        piece = scene.replace({"time.t_end": (end - before) * scene.time.dt})
+        result = solver.run(piece, out_dir=None, progress=False, state_factory=resumed)
+        state["y"] = result.state
+        wall += result.wall_seconds
+        shift = {"time": before * scene.time.dt, "step": before}
+        for key, values in result.series.items():
+            series.setdefault(key, []).extend(np.asarray(values) + shift.get(key, 0))
+        if before >= ends[0]:
+            states.append(result.state.copy())
+    result.wall_seconds, result.series = wall, series
+    return result, tuple(states)
 
 
 def flow_run(name: str, n: int, h_dx: float, remedy: str, walls: str | None, echo=print) -> dict:
