@@ -53,13 +53,15 @@ def from_file(path) -> skfem.Mesh:
 
 
 def counter_clockwise(mesh: skfem.Mesh) -> skfem.Mesh:
-    """The same mesh with every element's nodes in counter-clockwise order (positive Jacobians)."""
+    """The same mesh with every element's nodes in counter-clockwise order (positive Jacobians).
+
+    sort_t=False: scikit-fem's triangle meshes otherwise sort each element's node indices, undoing the flip."""
     p, t = mesh.p, mesh.t.copy()
     x, y = p[0, t], p[1, t]
     area = 0.5 * np.sum(x * np.roll(y, -1, axis=0) - np.roll(x, -1, axis=0) * y, axis=0)
     flip = area < 0
     t[1:, flip] = t[1:, flip][::-1]
-    return type(mesh)(p, t)
+    return type(mesh)(p, t, sort_t=False)
 
 
 def discretise(mesh: skfem.Mesh, quadrature: str = "full") -> Discretisation:
