@@ -49,14 +49,16 @@ def density(x, mass, volume, nb, count, geometry, rho):
 
 
 @numba.njit(cache=True, parallel=True)
-def gradients(x, v, T, rho, mass, nb, count, kind, norm, h, periodic, length, shear_rate,
-              grad_v, grad_T, rho_dot, v_average):
-    """Difference-form gradients and rates [book 3.12, 3.7, 8.4]:
+def gradients(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average):
+    """Difference-form gradients and rates [book 3.12, 3.7, 8.4], fields = (x, v, T, mass, rho):
 
     (d v_b/d x_a)_i = sum_j (m_ij/rho_ij) (v_j - v_i)_b (grad_i w_ij)_a,   likewise grad T,
     rho_dot_i = sum_j m_j (v_i - v_j) . grad_i w_ij,   <v>_i = v_i + sum_j (m_ij/rho_ij) (v_j - v_i) w_ij,
     with rho_ij = (rho_i + rho_j)/2, m_ij = (m_i + m_j)/2. A sheared box adds the stream velocity difference.
     """
+    x, v, T, mass, rho = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n, dim = count.size, x.shape[1]
     do_v, do_T, do_rho, do_avg = grad_v.size > 0, grad_T.size > 0, rho_dot.size > 0, v_average.size > 0
     need_dv = do_v or do_rho or do_avg

@@ -231,7 +231,7 @@ class Rates:
         ev.rho_dot = self.field("rho_dot", N) if "div_v" in needs else EMPTY1
         ev.v_avg = self.field("v_average", (N, D)) if "v_average" in needs else EMPTY2
         if ev.grad_v.size or ev.grad_T.size or ev.rho_dot.size or ev.v_avg.size:
-            passes.gradients(ev.X, ev.v_all, ev.T_all, ev.rho_all, ev.mass, ev.nb, ev.count, *ev.geometry,
+            passes.gradients((ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all), (ev.nb, ev.count), ev.geometry,
                              self.shear_rate, ev.grad_v, ev.grad_T, ev.rho_dot, ev.v_avg)
             self.calls["gradients"] += 1
 
