@@ -52,12 +52,15 @@ SCHEMA = {
 
 
 @numba.njit(cache=True, parallel=True)
-def pair_forces(x, mass, nb, count, periodic, length, kind, eps, sigma, kkind, norm, h, pm, pn, first_fixed, acc,
-                energy, virial):
+def pair_forces(x, mass, table, geometry, potential, first_fixed, acc, energy, virial):
     """a_i = -(1/m_i) sum_j phi'(r_ij) r_ij / r_ij; energy_i = 1/2 sum_j phi; virial_i = 1/2 sum_j r_ij F_ij.
     Particles from `first_fixed` to n = acc.shape[0] are held in place: no acceleration, and a mobile particle
     carries the whole energy of its pairs with them. Points of x beyond n are images (a sheared box, book 5.9):
-    ordinary neighbours, half the pair each."""
+    ordinary neighbours, half the pair each. potential = (kind, eps, sigma, m, n) of `POTENTIALS`; geometry =
+    (kernel, norm, h, periodic, length), the weight of the kernel potential eps w(r)."""
+    nb, count = table
+    kkind, norm, h, periodic, length = geometry
+    kind, eps, sigma, pm, pn = potential
     n, dim = acc.shape
     sig2 = sigma * sigma
     for i in numba.prange(n):
@@ -105,19 +108,17 @@ class PairRates:
         self.b = boundaries_from_scene(scene)
         self.D = scene.domain.dimension
         self.mass = np.full(n, scene.material.mass)
-        self.kind = POTENTIALS.index(pot.kind)
-        self.eps, self.sigma = pot.epsilon, pot.sigma
-        self.kkind = KERNELS[pot.kernel]
-        self.h = pot.h
-        self.norm = normalisation(self.kkind, self.D, pot.h)
-        self.pm, self.pn = pot.m, pot.n
+        self.potential = (POTENTIALS.index(pot.kind), pot.epsilon, pot.sigma, pot.m, pot.n)
+        kkind = KERNELS[pot.kernel]
+        norm = normalisation(kkind, self.D, pot.h)
         self.range = range_of(pot)
         self.periodic = self.b.periodic
         self.length = np.where(self.periodic, self.b.length, 1.0)
+        self.geometry = (kkind, norm, pot.h, self.periodic, self.length)
         self.cells = CellList(self.D, self.range, self.b.lower, self.b.upper, self.periodic)
         self.ghosts = Ghosts(self.b, self.range) if self.b.sheared else None  # the sliding images [book 5.9]
         # the body-force and thermostat units of the particle solver (spam/effects/), the same code and parameters
-        self.effects = active_effects(scene, Setup(scene, self.kkind, self.norm, self.h), MD_EFFECTS)
+        self.effects = active_effects(scene, Setup(scene, kkind, norm, pot.h), MD_EFFECTS)
         self.body = [e.body for e in self.effects]
         self.state_rates = [e.state_rates for e in self.effects if hasattr(e, "state_rates")]
         self.needs = frozenset().union(*(e.needs for e in self.effects))
@@ -139,8 +140,7 @@ class PairRates:
         nb, count = self.cells.build(X, N)
         acc, energy = np.empty((N, D)), np.empty(N)
         virial = np.empty((N, D, D)) if with_energies or "virial" in self.needs else EMPTY3
-        pair_forces(X, self.mass, nb, count, self.periodic, self.length, self.kind, self.eps, self.sigma,
-                    self.kkind, self.norm, self.h, self.pm, self.pn, N - self.fixed, acc, energy, virial)
+        pair_forces(X, self.mass, (nb, count), self.geometry, self.potential, N - self.fixed, acc, energy, virial)
         self.calls["forces"] += 1
         ev = BodyTerms(acc, v, t, N, self.reference_x, self.mass, y, virial, with_energies)
         for term in self.body:
