@@ -64,7 +64,6 @@ def test_nothing_below_the_command_line_imports_it(folder):
 #: test below shows it), and the long ones fuse their pair terms into one loop for speed. The list may only shrink:
 #: a new function over a limit, or one of these grown, fails.
 KERNELS_OVER_LIMITS = {
-    "spam/effects/density_diffusion.py:density_diffusion": (14, 0),
     "spam/density_potentials.py:surface_and_curvature_forces": (14, 0), "spam/interpolation.py:_mesh_average": (13, 0),
     "spam/passes.py:torque_correction": (12, 0), "spam/passes.py:pair_torques": (12, 0),
     "spam/gradient_correction.py:kernel_moments": (12, 0),

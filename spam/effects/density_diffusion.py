@@ -29,10 +29,13 @@ from spam.neighbours import pair_vector
 
 
 @numba.njit(cache=True, parallel=True)
-def density_diffusion(x, mass, rho, sound, grad, nb, count, kind, norm, h, periodic, length, delta, rho_dot):
+def density_diffusion(fields, table, geometry, delta, rho_dot):
     """rho_dot_i += delta h sum_j V_j c_ij psi_ij . grad_i w_ij (module docstring; grad has zero rows: g = 0).
     With dx = x_i - x_j and grad_i w_ij = (w'/r) dx, psi_ij . grad_i w_ij = -2 [(rho_j - rho_i) + (g_i + g_j) . dx
-    / 2] (w'/r)."""
+    / 2] (w'/r). fields = (x, mass, rho, sound, grad)."""
+    x, mass, rho, sound, grad = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n, dim = rho_dot.size, x.shape[1]
     renormalised = grad.shape[0] > 0
     for i in numba.prange(n):
@@ -78,7 +81,7 @@ class DensityDiffusion(Effect):
         grad = EMPTY2
         if self.renormalised:  # the renormalised density gradient of particles, carried to the images
             grad = np.ascontiguousarray(ev.extend("scalar_gradient", self.renormalised_gradient(ev)))
-        density_diffusion(ev.X, ev.mass, ev.rho_all, ev.sound, grad, ev.nb, ev.count, *ev.geometry, self.delta,
+        density_diffusion((ev.X, ev.mass, ev.rho_all, ev.sound, grad), (ev.nb, ev.count), ev.geometry, self.delta,
                           ev.rho_dot)
         rates.calls["density_diffusion"] += 1
 
