@@ -28,10 +28,13 @@ SINGULAR = 0.1  # |det M_i| below which a particle keeps its uncorrected gradien
 
 
 @numba.njit(cache=True, parallel=True)
-def kernel_moments(x, mass, rho, nb, count, kind, norm, h, periodic, length, zeroth, first):
+def kernel_moments(x, mass, rho, table, geometry, zeroth, first):
     """The arrangement's kernel moments at the first len(first) points, images and wall particles included as
     neighbours: first[i] = M_i = sum_j V_j grad_i w_ij (x_j - x_i)^T (the identity on a lattice) and, where zeroth
-    has rows, zeroth[i] = sum_j V_j grad_i w_ij (zero on a lattice), V_j = m_j / rho_j."""
+    has rows, zeroth[i] = sum_j V_j grad_i w_ij (zero on a lattice), V_j = m_j / rho_j. table = (nb, count),
+    geometry = (kernel, norm, h, periodic, length)."""
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n, dim = first.shape[0], first.shape[1]
     with_zeroth = zeroth.size > 0
     for i in numba.prange(n):

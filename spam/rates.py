@@ -332,7 +332,7 @@ class Rates:
         geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
         rho = self.summed_density(X, mass, nb, count, N)  # whatever the scene evolves: V_j = m_j / rho_j
         zeroth, first = np.empty((N, D)), np.empty((N, D, D))
-        kernel_moments(X, mass, self.extend("scalar", rho), nb, count, *geometry, zeroth, first)
+        kernel_moments(X, mass, self.extend("scalar", rho), (nb, count), geometry, zeroth, first)
         return zeroth, first
 
     def __call__(self, y: np.ndarray, t: float) -> np.ndarray:

@@ -92,9 +92,10 @@ class DensityDiffusion(Effect):
         grad_i w_ij (the moments' zeroth sum with unit volumes' density, V_j -> m_j)."""
         rates, N, D = ev.rates, ev.N, ev.D
         zeroth, first = rates.field("zeroth_moments", (N, D)), rates.field("first_moments", (N, D, D))
-        kernel_moments(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *ev.geometry, zeroth, first)
+        kernel_moments(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), ev.geometry, zeroth, first)
         L = rates.field("correction", (N, D, D))
         correction_matrices(first, L)
         G = np.empty((N, D))
-        kernel_moments(ev.X, ev.mass, np.ones(ev.rho_all.size), ev.nb, ev.count, *ev.geometry, G, np.empty((N, D, D)))
+        kernel_moments(ev.X, ev.mass, np.ones(ev.rho_all.size), (ev.nb, ev.count), ev.geometry, G,
+                       np.empty((N, D, D)))
         return np.einsum("iab,ib->ia", L, G - ev.rho[:, None] * zeroth)

@@ -80,7 +80,7 @@ class Pressure(Effect):
         if self.corrected:  # L_i = M_i^-1, first-order consistent pair gradients
             rates, N, D = ev.rates, ev.N, ev.D
             first, correction = rates.field("first_moments", (N, D, D)), rates.field("correction", (N, D, D))
-            kernel_moments(ev.X, ev.mass, ev.rho_all, ev.nb, ev.count, *ev.geometry, np.zeros((0, 0)), first)
+            kernel_moments(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), ev.geometry, np.zeros((0, 0)), first)
             correction_matrices(first, correction)
             rates.calls["gradient_correction"] += 1
             form.correction = correction

@@ -179,7 +179,7 @@ def test_kernel_gradient_correction_makes_a_linear_pressure_exact_on_a_disordere
     x, rho = f["x"], f["rho"]
     nb, count = rates.cells.build(x, x.shape[0])
     first, L = np.empty((x.shape[0], 2, 2)), np.empty((x.shape[0], 2, 2))
-    kernel_moments(x, model.mass, rho, nb, count, model.kernel, model.norm, model.h, rates.periodic, rates.length,
+    kernel_moments(x, model.mass, rho, (nb, count), (model.kernel, model.norm, model.h, rates.periodic, rates.length),
                    np.zeros((0, 0)), first)
     correction_matrices(first, L)
     none = np.zeros((0, 0, 0))
