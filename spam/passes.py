@@ -339,10 +339,13 @@ def _pair_torque(x, i, j, mass, s_tensor, kind, norm, h, periodic, length):
 
 
 @numba.njit(cache=True, parallel=True)
-def pair_torques(x, mass, s_tensor, nb, count, kind, norm, h, periodic, length, torque, magnitude):
+def pair_torques(fields, table, geometry, torque, magnitude):
     """2D, particle pairs only: torque[i] = 1/2 sum_j tau_ij and magnitude[i] = 1/2 sum_j |tau_ij| (`_pair_torque`:
     the torque of the non-central SPAM pair force). The sum of `torque` is the rate of change of angular
-    momentum the pair forces cause [book 8.9]."""
+    momentum the pair forces cause [book 8.9]. fields = (x, mass, s_tensor)."""
+    x, mass, s_tensor = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n = torque.size
     for i in numba.prange(n):
         t_sum = 0.0
@@ -359,11 +362,14 @@ def pair_torques(x, mass, s_tensor, nb, count, kind, norm, h, periodic, length, 
 
 
 @numba.njit(cache=True, parallel=True)
-def torque_correction(x, mass, s_tensor, nb, count, kind, norm, h, periodic, length, scale, acc):
+def torque_correction(fields, table, geometry, scale, acc):
     """Add to each pair the tangential force pair +-g_ij, g_ij = -scale |tau_ij| (z x r_ij) / r_ij^2, whose torque
     is -scale |tau_ij|: with scale = (sum tau) / (sum |tau|) the corrections cancel the pair forces' total torque
     exactly, each pair in proportion to its own (Hoover, Hoover and Merritt 2004; book 8.9). Linear momentum
-    is untouched (equal and opposite forces)."""
+    is untouched (equal and opposite forces). fields = (x, mass, s_tensor)."""
+    x, mass, s_tensor = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n = acc.shape[0]
     for i in numba.prange(n):
         c0 = 0.0

@@ -65,7 +65,6 @@ def test_nothing_below_the_command_line_imports_it(folder):
 #: a new function over a limit, or one of these grown, fails.
 KERNELS_OVER_LIMITS = {
     "spam/density_potentials.py:surface_and_curvature_forces": (14, 0), "spam/interpolation.py:_mesh_average": (13, 0),
-    "spam/passes.py:torque_correction": (12, 0), "spam/passes.py:pair_torques": (12, 0),
     "spam/effects/inflow_outflow.py:convey": (12, 0), "spam/density_potentials.py:density_derivatives": (11, 0),
 }
 

@@ -30,7 +30,7 @@ class TorqueCorrection(Effect):
             return
         N = ev.N
         torque, magnitude = np.empty(N), np.empty(N)
-        args = (ev.X, ev.mass, ev.s_tensor, ev.nb, ev.count, *ev.geometry)
+        args = ((ev.X, ev.mass, ev.s_tensor), (ev.nb, ev.count), ev.geometry)
         passes.pair_torques(*args, torque, magnitude)
         total = magnitude.sum()
         if total > 0.0:
