@@ -30,10 +30,12 @@ from spam.neighbours import CellList, separation, wrap
 
 
 @numba.njit(cache=True, parallel=True)
-def density_derivatives(x, mass, nb, count, kind, norm, h, periodic, length, grad_rho, curvature):
+def density_derivatives(x, mass, table, geometry, grad_rho, curvature):
     """grad_rho[i] = sum_j m_j (w'/r)_ij r_ij; curvature[i] = ((rho_xx - rho_yy)_i, (rho_xy)_i) with
     w_xx - w_yy = (x^2 - y^2) A, w_xy = x y A, A = (w'' - w'/r)/r^2 [book 5.7, 8.2]. Zero-length outputs
-    are skipped."""
+    are skipped. table = (nb, count), geometry = (kernel, norm, h, periodic, length)."""
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     do_grad, do_curv = grad_rho.size > 0, curvature.size > 0
     for i in numba.prange(count.size):
         g_x = 0.0
@@ -62,10 +64,14 @@ def density_derivatives(x, mass, nb, count, kind, norm, h, periodic, length, gra
 
 
 @numba.njit(cache=True, parallel=True)
-def surface_and_curvature_forces(x, mass, nb, count, kind, norm, h, periodic, length, c_surface, c_curvature,
-                                 grad_rho, curvature, acc):
+def surface_and_curvature_forces(x, mass, table, geometry, coefficients, derivatives, acc):
     """Add to acc[i] the accelerations F_i / m_i of Phi_s [book 8.2] and Phi_c [book 5.7] (module docstring),
-    from `density_derivatives`; a zero coefficient skips its terms (and its array may have zero length)."""
+    from derivatives = (grad_rho, curvature) of `density_derivatives`, coefficients = (c_surface, c_curvature);
+    a zero coefficient skips its terms (and its array may have zero length)."""
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
+    c_surface, c_curvature = coefficients
+    grad_rho, curvature = derivatives
     surface, curv = c_surface != 0.0, c_curvature != 0.0
     for i in numba.prange(count.size):
         f_x = 0.0
@@ -133,7 +139,7 @@ def shear_modulus(kernel_name: str, h: float, eps: float = 1e-3) -> float:
         points = np.concatenate([s, s - [e * box[1], box[1]], s + [e * box[1], box[1]]])
         points = wrap(points, cells.lower, cells.periodic, cells.length)
         nb, count = cells.build(points, n)
-        density_derivatives(points, mass, nb, count, kind, norm, h, cells.periodic, cells.length,
+        density_derivatives(points, mass, (nb, count), (kind, norm, h, cells.periodic, cells.length),
                             np.empty((0, 2)), curvature)
         return curvature_energy(curvature, 1.0).sum()
 

@@ -32,9 +32,9 @@ class _DensityPotential(Effect):
         N, D, rates = ev.N, ev.D, ev.rates
         grad_rho = rates.field("grad_rho", (N, D)) if surface_c else EMPTY2
         curvature = rates.field("curvature", (N, 2)) if curvature_c else EMPTY2
-        args = (ev.X, ev.mass, ev.nb, ev.count, *ev.geometry)
+        args = (ev.X, ev.mass, (ev.nb, ev.count), ev.geometry)
         density_potentials.density_derivatives(*args, grad_rho, curvature)
-        density_potentials.surface_and_curvature_forces(*args, surface_c, curvature_c, grad_rho, curvature, ev.acc)
+        density_potentials.surface_and_curvature_forces(*args, (surface_c, curvature_c), (grad_rho, curvature), ev.acc)
         rates.calls["density_potentials"] += 1
         if ev.with_energies:
             energy = np.zeros(N)

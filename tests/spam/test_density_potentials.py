@@ -46,7 +46,7 @@ def cluster():
 
 def _potential(x, mass, nb, count, c_s, c_c):
     grad, curv = np.empty((len(x), 2)), np.empty((len(x), 2))
-    density_derivatives(x, mass, nb, count, WENDLAND_C2, NORM, H, OPEN, NO_LENGTH, grad, curv)
+    density_derivatives(x, mass, (nb, count), (WENDLAND_C2, NORM, H, OPEN, NO_LENGTH), grad, curv)
     return surface_energy(grad, c_s).sum() + curvature_energy(curv, c_c).sum(), grad, curv
 
 
@@ -54,8 +54,8 @@ def _forces(x, mass, nb, count, c_s, c_c):
     _, grad, curv = _potential(x, mass, nb, count, c_s, c_c)
     empty = np.empty((0, 2))
     acc = np.zeros_like(x)
-    surface_and_curvature_forces(x, mass, nb, count, WENDLAND_C2, NORM, H, OPEN, NO_LENGTH, c_s, c_c,
-                                 grad if c_s else empty, curv if c_c else empty, acc)
+    surface_and_curvature_forces(x, mass, (nb, count), (WENDLAND_C2, NORM, H, OPEN, NO_LENGTH), (c_s, c_c),
+                                 (grad if c_s else empty, curv if c_c else empty), acc)
     return mass[:, None] * acc
 
 
@@ -97,8 +97,8 @@ def test_perfect_lattices_have_no_density_gradient_or_curvature(lattice, h):
     periodic = np.ones(2, dtype=np.bool_)
     nb, count = CellList(2, h, [0, 0], box, periodic).build(x, n)
     grad, curv = np.empty((n, 2)), np.empty((n, 2))
-    density_derivatives(x, np.ones(n), nb, count, WENDLAND_C2, normalisation(WENDLAND_C2, 2, h), h, periodic,
-                        box, grad, curv)
+    density_derivatives(x, np.ones(n), (nb, count), (WENDLAND_C2, normalisation(WENDLAND_C2, 2, h), h, periodic,
+                        box), grad, curv)
     assert np.abs(curv).max() < 1e-12 and curvature_energy(curv, 1.0).max() < 1e-12
     assert np.abs(grad).max() < 1e-12 and surface_energy(grad, 1.0).max() < 1e-12
 
