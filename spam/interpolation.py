@@ -41,7 +41,12 @@ def summation_density(x, k: Kernel, mass=None, lower=None, upper=None, periodic=
 
 
 @numba.njit(cache=True, parallel=True)
-def _mesh_average(X, n_points, nb, count, mass, f, kind, norm, h, periodic, length, out_f, out_rho):
+def _mesh_average(X, n_points, table, sources, geometry, out_f, out_rho):
+    """out_f[i] = sum_j m_j f_j w_ij / out_rho[i], out_rho[i] = sum_j m_j w_ij at the first n_points points of X,
+    over the sources after them, sources = (m, f) [book 3.5, 4.6]; NaN where no source is in range."""
+    nb, count = table
+    mass, f = sources
+    kind, norm, h, periodic, length = geometry
     for i in numba.prange(n_points):
         num = 0.0
         den = 0.0
@@ -74,7 +79,7 @@ def to_grid(points, x, values, k: Kernel, mass=None, lower=None, upper=None, per
     nb, count = cells.build(X, points.shape[0])
     n = points.shape[0]
     f, rho = np.empty(n), np.empty(n)
-    _mesh_average(X, n, nb, count, mass, values, k.kind, k.norm, k.h, periodic, length, f, rho)
+    _mesh_average(X, n, (nb, count), (mass, values), (k.kind, k.norm, k.h, periodic, length), f, rho)
     return f, rho
 
 
