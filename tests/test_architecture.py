@@ -64,7 +64,6 @@ def test_nothing_below_the_command_line_imports_it(folder):
 #: test below shows it), and the long ones fuse their pair terms into one loop for speed. The list may only shrink:
 #: a new function over a limit, or one of these grown, fails.
 KERNELS_OVER_LIMITS = {
-    "spam/effects/inflow_outflow.py:convey": (12, 0),
 }
 
 

@@ -41,11 +41,15 @@ def hold_zones(x, acc, x_hold_in, x_hold_out):
 
 
 @numba.njit(cache=True)
-def convey(x, v, x_hold_in, x_hold_out, x_exit, u_in, u_out, spacing, y_lower, rows, phase, offsets):
+def convey(x, v, zones, speeds, reservoir):
     """After a step: reset the zone velocities, and move every particle past the exit to the next free site of
     the reservoir lattice's last column (or a new column one spacing upstream) at velocity (u_in, 0), displaced
     from the site by its own `offsets` row. The lattice's columns stand at phase + k spacing. Returns the x of the
-    reservoir's last column afterwards."""
+    reservoir's last column afterwards. zones = (x_hold_in, x_hold_out, x_exit), speeds = (u_in, u_out),
+    reservoir = (spacing, y_lower, rows, phase, offsets)."""
+    x_hold_in, x_hold_out, x_exit = zones
+    u_in, u_out = speeds
+    spacing, y_lower, rows, phase, offsets = reservoir
     n, dim = x.shape
     lowest = np.inf
     for p in range(n):
@@ -161,8 +165,8 @@ class InflowOutflow(Effect):
             uniform = np.random.default_rng(self.seed + 1).random((y.shape[0], 2))
             self.offsets = self.displacement * (2.0 * uniform - 1.0)
         t = rates.step_time
-        self.tail = convey(x, v, self.x_hold_in, self.face(t), self.x_exit, self.u_in, self.u_out, self.spacing,
-                           self.y_lower, self.rows, self.origin_x + self.u_in * t, self.offsets)
+        self.tail = convey(x, v, (self.x_hold_in, self.face(t), self.x_exit), (self.u_in, self.u_out),
+                           (self.spacing, self.y_lower, self.rows, self.origin_x + self.u_in * t, self.offsets))
         if self.tail > self.entrance - self.spacing:
             raise RuntimeError(f"inflow_outflow: the reservoir is used up (its last column at x = {self.tail:.3f} "
                                f"has reached the entrance {self.entrance!r}): lower domain.lower or start the "
