@@ -59,14 +59,6 @@ def test_nothing_below_the_command_line_imports_it(folder):
     assert _outside(folder, lambda m: not any(_is(m, top) for top in ("comparisons", "benchmarks", "tests"))) == []
 
 
-#: the numba kernels that keep more than 10 parameters or 60 lines (issue 11's limits), each with its size today.
-#: They take flat arrays because numba 0.68.1 loses prange writes to arrays unpacked from a tuple argument (the
-#: test below shows it), and the long ones fuse their pair terms into one loop for speed. The list may only shrink:
-#: a new function over a limit, or one of these grown, fails.
-KERNELS_OVER_LIMITS = {
-}
-
-
 def _function_sizes():
     """{path:name: (parameters, lines)} of every function in spam/, continuum/ and comparisons/ (self and cls
     not counted)."""
@@ -83,15 +75,13 @@ def _function_sizes():
 
 
 def test_no_function_outgrows_ten_parameters_or_sixty_lines():
+    """Issue 11's limits, numba kernels included: they take their read-only inputs in tuples (spam/passes.py)."""
     over = {name: size for name, size in _function_sizes().items() if size[0] > 10 or size[1] > 60}
-    grown = {name: size for name, size in over.items()
-             if name not in KERNELS_OVER_LIMITS or any(s > max(k, limit) for s, k, limit in
-                                                       zip(size, KERNELS_OVER_LIMITS[name], (10, 60)))}
-    assert not grown, f"over 10 parameters or 60 lines (parameters, lines): {grown}"
+    assert not over, f"over 10 parameters or 60 lines (parameters, lines): {over}"
 
 
 def test_numba_still_loses_prange_writes_to_arrays_unpacked_from_a_tuple():
-    """Why the kernels above take flat arrays. When this fails, numba has fixed it: pack their arguments."""
+    """Why the arrays a kernel writes stay flat arguments. When this fails, numba has fixed it: pack them too."""
     import numba
     import numpy as np
 
