@@ -231,7 +231,7 @@ class Rates:
         ev.rho_dot = self.field("rho_dot", N) if "div_v" in needs else EMPTY1
         ev.v_avg = self.field("v_average", (N, D)) if "v_average" in needs else EMPTY2
         if ev.grad_v.size or ev.grad_T.size or ev.rho_dot.size or ev.v_avg.size:
-            passes.gradients(ev.X, ev.v_all, ev.T_all, ev.rho_all, ev.mass, ev.nb, ev.count, *ev.geometry,
+            passes.gradients((ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all), (ev.nb, ev.count), ev.geometry,
                              self.shear_rate, ev.grad_v, ev.grad_T, ev.rho_dot, ev.v_avg)
             self.calls["gradients"] += 1
 
@@ -332,7 +332,7 @@ class Rates:
         geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
         rho = self.summed_density(X, mass, nb, count, N)  # whatever the scene evolves: V_j = m_j / rho_j
         zeroth, first = np.empty((N, D)), np.empty((N, D, D))
-        kernel_moments(X, mass, self.extend("scalar", rho), nb, count, *geometry, zeroth, first)
+        kernel_moments(X, mass, self.extend("scalar", rho), (nb, count), geometry, zeroth, first)
         return zeroth, first
 
     def __call__(self, y: np.ndarray, t: float) -> np.ndarray:
