@@ -121,9 +121,9 @@ def _response(rates, model, y, effect, mode, velocity_axis):
     if effect == "viscosity":
         y[:, 2 + velocity_axis] = column
         return rates(y, 0.0)[:, 2 + velocity_axis], column
-    before = (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e]  # the linear response of dT/dt to T'
-    y[:, rates.col_e] += column / (model.gamma - 1.0)
-    return (model.gamma - 1.0) * rates(y, 0.0)[:, rates.col_e] - before, column
+    before = (model.gamma - 1.0) * rates.internal_energy(rates(y, 0.0))  # the linear response of dT/dt to T'
+    rates.internal_energy(y)[:] += column / (model.gamma - 1.0)
+    return (model.gamma - 1.0) * rates.internal_energy(rates(y, 0.0)) - before, column
 
 
 def diagnose(out: Path, echo=print) -> list[dict]:

@@ -78,6 +78,13 @@ class Rates:
         self.calls = Counter()  # pass name -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
 
+    def internal_energy(self, y: np.ndarray) -> np.ndarray:
+        """The internal energy per unit mass of a state y (or of its rates) as a view to read or set, for an ideal
+        gas: how a comparison writes a known start without knowing the state's layout."""
+        if self.col_e < 0:
+            raise ValueError("this model does not evolve an internal energy (not an ideal gas)")
+        return y[:, self.col_e]
+
     # -- boundaries --------------------------------------------------------------------------------
     def positions(self, y: np.ndarray, t: float) -> np.ndarray:
         """Positions mapped into the box (periodic wrap, sheared-box crossing), as a new array."""

@@ -36,7 +36,7 @@ def grid_values_on(y, rates, grid: GridReference, scale: float) -> np.ndarray:
     y = y.copy()
     f = grid.on_grid(y[:n, :D] * scale)
     y[:n, D], y[:n, D + 1] = f["velocity_x"], f["velocity_y"]
-    y[:n, rates.col_e] = f["temperature"] * m.cv  # sets the state: the one place that knows its columns
+    rates.internal_energy(y)[:n] = f["temperature"] * m.cv
     return y
 
 

@@ -160,7 +160,7 @@ def _eigen_start(flow, scene, y, model, rates, which: int, size_of):
     y[:, 0] = x + xi
     phase = np.exp(1j * k * y[:, 0])
     y[:, D] = (v[1] * phase).real
-    y[:, rates.col_e] = (T0 + (v[2] * phase).real) * model.cv  # sets the state's internal energy column
+    rates.internal_energy(y)[:] = (T0 + (v[2] * phase).real) * model.cv
     return v
 
 
