@@ -35,6 +35,7 @@ from spam.neighbours import pair_vector
 from spam.core.scene.schema import Key, SceneError, non_negative, positive
 from spam.effects.base import Effect
 
+NO_FIELD = np.empty(0)  # concentration_gradient's `field` when the concentration itself is wanted
 LAWS = {"lind": (0.0, 4.0), "sun": (0.2, 4.0), "tvf": (0.0, 4.0)}
 
 SCHEMA = {
@@ -49,11 +50,13 @@ SCHEMA = {
 
 
 @numba.njit(cache=True, parallel=True)
-def concentration_gradient(x, mass, rho, table, geometry, law, grad_C):
+def concentration_gradient(x, mass, rho, table, geometry, law, field, grad_C):
     """grad_C_i = sum_j (m_j / rho_j) [1 + clump (w_ij / w_dp)^power] grad_i w_ij, the direction a particle
     is shifted away from (images and wall particles included as neighbours); `squared`: the transport-velocity
-    weight sum_j (V_i^2 + V_j^2) / m_i grad_i w_ij instead. table = (nb, count), geometry = (kernel, norm, h,
-    periodic, length), law = (clump, power, w_dp, squared), read-only; grad_C, written, stays a flat argument."""
+    weight sum_j (V_i^2 + V_j^2) / m_i grad_i w_ij instead; with a `field` (one value per point, else empty) each
+    V_j times (field_j - field_i): the field's difference-form gradient [book 3.12], grad rho for the correction
+    of an integrated density (with clump = 0 and not squared). table = (nb, count), geometry = (kernel, norm, h, periodic, length), law = (clump, power,
+    w_dp, squared), read-only; grad_C, written, stays a flat argument."""
     nb, count = table
     kind, norm, h, periodic, length = geometry
     clump, power, w_dp, squared = law
@@ -65,7 +68,10 @@ def concentration_gradient(x, mass, rho, table, geometry, law, grad_C):
             j = nb[i, k]
             r2 = pair_vector(x, i, j, dim, periodic, length, dx)
             w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-            f = mass[j] / rho[j] * dw_r
+            volume = mass[j] / rho[j]
+            if field.size:
+                volume *= field[j] - field[i]
+            f = volume * dw_r
             if squared:
                 f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
             if clump != 0.0:
@@ -73,27 +79,6 @@ def concentration_gradient(x, mass, rho, table, geometry, law, grad_C):
             for a in range(dim):
                 g[a] += f * dx[a]
         grad_C[i, :] = g
-
-
-@numba.njit(cache=True, parallel=True)
-def density_gradient(x, mass, rho, table, geometry, grad_rho):
-    """grad_rho_i = sum_j (m_j / rho_j) (rho_j - rho_i) grad_i w_ij, the difference form [book 3.12] (zero for a
-    uniform density; images carry their twins' density). table = (nb, count), geometry = (kernel, norm, h,
-    periodic, length), read-only; grad_rho, written, stays a flat argument."""
-    nb, count = table
-    kind, norm, h, periodic, length = geometry
-    n, dim = grad_rho.shape
-    for i in numba.prange(n):
-        dx = np.empty(dim)
-        g = np.zeros(dim)
-        for k in range(count[i]):
-            j = nb[i, k]
-            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
-            _, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-            f = mass[j] / rho[j] * (rho[j] - rho[i]) * dw_r
-            for a in range(dim):
-                g[a] += f * dx[a]
-        grad_rho[i, :] = g
 
 
 class ParticleShifting(Effect):
@@ -141,7 +126,7 @@ class ParticleShifting(Effect):
         grad_C = np.empty((N, ev.D))
         _, _, h, periodic, length = ev.geometry
         concentration_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, h, periodic, length),
-                               (self.clump, self.power, self.w_dp, self.transport), grad_C)
+                               (self.clump, self.power, self.w_dp, self.transport), NO_FIELD, grad_C)
         if self.transport:
             return -self.p_b_dt * grad_C
         return -(self.beta * self.h * ev.sound[:N])[:, None] * grad_C
@@ -156,8 +141,8 @@ class ParticleShifting(Effect):
                 ev.e_dot += ev.model.cv * convective(shift, ev.grad_T)
             if ev.rates.col_rho >= 0:
                 grad_rho = np.empty((ev.N, ev.D))
-                density_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, *ev.geometry[2:]),
-                                 grad_rho)
+                concentration_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, *ev.geometry[2:]),
+                                       (0.0, 4.0, 1.0, False), ev.rho_all, grad_rho)
                 ev.rho_dot += convective(shift, grad_rho)
 
 
