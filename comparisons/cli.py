@@ -429,7 +429,8 @@ def _verify(sub) -> None:
     v = sub.add_parser("verify", help="verification flows of the SPAM fluid: errors, observed orders, cost",
                        description="Run the SPAM fluid on flows with known solutions (decaying shear wave, heat "
                                    "mode, sound wave, Couette and Poiseuille flow for every wall rule, the conducting "
-                                   "rest state of book 5.10) at three resolutions, at fixed h/dx and along the joint "
+                                   "rest state of book 5.10, the lid-driven cavity at Re = 100 against Ghia et al. "
+                                   "1982) at three resolutions, at fixed h/dx and along the joint "
                                    "limit, per particle scheme; print the error and observed-order tables and write "
                                    "DIR/rows.csv, DIR/orders.csv, DIR/verify.json. Finished runs are kept in "
                                    "DIR/rows.jsonl and not run again.")
