@@ -226,6 +226,7 @@ def executor_of(kind: str | None, workers: int | None, threads: int, scheduler: 
 
 
 def _clear_stop():
+    """Clear this worker's stop event (`spam.core.result.driver:request_stop`), so that its next runs run."""
     from spam.core.result.driver import STOP
 
     STOP.clear()

@@ -62,9 +62,9 @@ def _run_sampled(scene, samples: int, factory):
     in pieces, each continuing from the last one's state; the series and the wall time are the pieces' together)."""
     from spam import solver
 
-    if samples <= 1:
-        return solver.run(scene, out_dir=None, progress=False, state_factory=factory), ()
     steps = solver.steps_of(scene)
+    if samples <= 1 or steps < 5 * samples:  # too short a run to sample: its end state alone
+        return solver.run(scene, out_dir=None, progress=False, state_factory=factory), ()
     window = steps // 5 // samples * samples
     ends = [steps - window + k * window // samples for k in range(samples + 1)]
     state, states, wall, series = {}, [], 0.0, {}
