@@ -71,6 +71,20 @@ def normalisation(kind: int, dim: int, h: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
+def weight_power(ratio, n):
+    """ratio**n for the clumping weights (w_ij / w(dp))^n of the shifting and the artificial stress: by repeated
+    multiplication where n is a whole number up to 8 (the laws' n = 4), since a pow call costs three times the
+    rest of such a pair's work; the two agree to a few units of round-off."""
+    k = int(n)
+    if k == n and 0 < k <= 8:
+        r = ratio
+        for _ in range(k - 1):
+            r *= ratio
+        return r
+    return ratio ** n
+
+
+@numba.njit(cache=True, inline="always")
 def kernel(kind, norm, h, r):
     """(w, w'/r, w'') at distance r for kernel `kind` with normalisation `norm` and support h."""
     q = r / h

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from spam.kernels import kernel
+from spam.kernels import kernel, weight_power
 from spam.neighbours import pair_vector, separation, squared_distance
 
 #: particles per parallel work item: scratch vectors are allocated once per chunk, not once per particle
@@ -48,14 +48,24 @@ def density(x, mass, volume, nb, count, geometry, rho):
         rho[i] = s / shepard
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True)
 def gradients(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average):
     """Difference-form gradients and rates [book 3.12, 3.7, 8.4], fields = (x, v, T, mass, rho):
 
     (d v_b/d x_a)_i = sum_j (m_ij/rho_ij) (v_j - v_i)_b (grad_i w_ij)_a,   likewise grad T,
     rho_dot_i = sum_j m_j (v_i - v_j) . grad_i w_ij,   <v>_i = v_i + sum_j (m_ij/rho_ij) (v_j - v_i) w_ij,
     with rho_ij = (rho_i + rho_j)/2, m_ij = (m_i + m_j)/2. A sheared box adds the stream velocity difference.
+    Outputs with zero length are skipped; 2D runs the scalar form `_gradients_2d`.
     """
+    if fields[0].shape[1] == 2:
+        _gradients_2d(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average)
+    else:
+        _gradients_any_dim(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average)
+
+
+@numba.njit(cache=True, parallel=True)
+def _gradients_any_dim(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average):
+    """`gradients` in any dimension, with scratch vectors per chunk of particles."""
     x, v, T, mass, rho = fields
     nb, count = table
     kind, norm, h, periodic, length = geometry
@@ -99,6 +109,52 @@ def gradients(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_av
                         v_average[i, a] += f * dv[a] * w
             if do_rho:
                 rho_dot[i] = rdot
+
+
+@numba.njit(cache=True, parallel=True)
+def _gradients_2d(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average):
+    """`gradients` in 2D with scalar sums, which the compiler keeps in registers: the same operations in the same
+    order as `_gradients_any_dim`, so identical to the bit (tests/spam/test_passes_2d.py)."""
+    x, v, T, mass, rho = fields
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
+    do_v, do_T, do_rho, do_avg = grad_v.size > 0, grad_T.size > 0, rho_dot.size > 0, v_average.size > 0
+    for i in numba.prange(count.size):
+        g_xx, g_xy, g_yx, g_yy = 0.0, 0.0, 0.0, 0.0  # g_ab = d v_b / d x_a
+        t_x, t_y = 0.0, 0.0
+        rdot = 0.0
+        avg_x, avg_y = v[i, 0], v[i, 1]
+        for k in range(count[i]):
+            j = nb[i, k]
+            d_x = separation(x, i, j, 0, periodic, length)
+            d_y = separation(x, i, j, 1, periodic, length)
+            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(0.0 + d_x * d_x + d_y * d_y))
+            dv_x = v[j, 0] - v[i, 0] - shear_rate * d_y
+            dv_y = v[j, 1] - v[i, 1]
+            f = 0.5 * (mass[i] + mass[j]) / (0.5 * (rho[i] + rho[j]))
+            if do_v:
+                g_xx += f * dv_x * dw_r * d_x
+                g_xy += f * dv_y * dw_r * d_x
+                g_yx += f * dv_x * dw_r * d_y
+                g_yy += f * dv_y * dw_r * d_y
+            if do_T:
+                dT = T[j] - T[i]
+                t_x += f * dT * dw_r * d_x
+                t_y += f * dT * dw_r * d_y
+            if do_rho:
+                rdot -= mass[j] * dv_x * dw_r * d_x
+                rdot -= mass[j] * dv_y * dw_r * d_y
+            if do_avg:
+                avg_x += f * dv_x * w
+                avg_y += f * dv_y * w
+        if do_v:
+            grad_v[i, 0, 0], grad_v[i, 0, 1], grad_v[i, 1, 0], grad_v[i, 1, 1] = g_xx, g_xy, g_yx, g_yy
+        if do_T:
+            grad_T[i, 0], grad_T[i, 1] = t_x, t_y
+        if do_rho:
+            rho_dot[i] = rdot
+        if do_avg:
+            v_average[i, 0], v_average[i, 1] = avg_x, avg_y
 
 
 @numba.njit(cache=True, inline="always")
@@ -187,8 +243,8 @@ def forces(fields, table, geometry, shear_rate, terms, acc, e_dot, core_energy, 
     n, dim = acc.shape
     iso, pair_av, art, core = s_iso.size > 0, av_linear != 0.0 or av_quadratic != 0.0, art_R.size > 0, core_eps != 0.0
     energy, want_core_energy, want_virial = e_dot.size > 0, core_energy.size > 0, virial.size > 0
-    if dim == 2 and iso and not (s_tensor.size > 0 or pair_av or core or want_core_energy or want_virial or art):
-        _isotropic_forces_2d(fields, table, geometry, shear_rate, acc, e_dot)
+    if dim == 2 and not (pair_av or core or want_core_energy or want_virial or art):
+        _stress_forces_2d(fields, table, geometry, shear_rate, acc, e_dot)
         return
     virial[:] = 0.0
     for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
@@ -208,7 +264,7 @@ def forces(fields, table, geometry, shear_rate, terms, acc, e_dot, core_energy, 
                     s_pair -= _artificial_viscosity(i, j, v, mass, rho, sound, (av_linear, av_quadratic, h), stream,
                                                     dx, dw_r)
                 if art:
-                    s_pair -= (art_R[i] + art_R[j]) * (w / art_w) ** art_n
+                    s_pair -= (art_R[i] + art_R[j]) * weight_power(w / art_w, art_n)
                 _pair_acceleration(i, j, mass, s_tensor, s_pair, grad, pair)
                 if energy:
                     edot = _pair_energy_rate(edot, i, j, v, mass, s_tensor, q, stream, grad, s_pair)
@@ -232,14 +288,17 @@ def forces(fields, table, geometry, shear_rate, terms, acc, e_dot, core_energy, 
 
 
 @numba.njit(cache=True, parallel=True)
-def _isotropic_forces_2d(fields, table, geometry, shear_rate, acc, e_dot):
-    """`forces` for the commonest case, specialised: 2D, isotropic stress s = -P/rho^2, optional heat flux q,
-    nothing else. Same operations in the same order as the general loop, so the results are identical to the
-    bit; written with scalars so that the compiler keeps the pair vectors in registers (3x faster)."""
+def _stress_forces_2d(fields, table, geometry, shear_rate, acc, e_dot):
+    """`forces` for the commonest cases, specialised: 2D, an isotropic stress s = -P/rho^2 or a tensor one
+    sigma/rho^2, an optional heat flux q, nothing else. Same operations in the same order as the general loop
+    (less its isotropic term, zero beside a tensor), so the results are identical to the bit
+    (tests/spam/test_passes_2d.py); written with scalars so that the compiler keeps the pair vectors and the stress
+    sums in registers."""
     x, v, mass, rho, s_iso, s_tensor, q, sound = fields
     nb, count = table
     kind, norm, h, periodic, length = geometry
     n = acc.shape[0]
+    tensor = s_tensor.size > 0
     heat = q.size > 0
     energy = e_dot.size > 0
     for i in numba.prange(n):
@@ -253,13 +312,23 @@ def _isotropic_forces_2d(fields, table, geometry, shear_rate, acc, e_dot):
             w, dw_r, _ = kernel(kind, norm, h, np.sqrt(0.0 + d_x * d_x + d_y * d_y))
             g_x = dw_r * d_x
             g_y = dw_r * d_y
-            s_pair = s_iso[i] + s_iso[j]
-            a_x += mass[j] * (s_pair * g_x)
-            a_y += mass[j] * (s_pair * g_y)
+            dv_x = v[j, 0] - v[i, 0] - shear_rate * d_y
+            dv_y = v[j, 1] - v[i, 1]
+            if tensor:
+                s_xx = s_tensor[i, 0, 0] + s_tensor[j, 0, 0]
+                s_xy = s_tensor[i, 0, 1] + s_tensor[j, 0, 1]
+                s_yx = s_tensor[i, 1, 0] + s_tensor[j, 1, 0]
+                s_yy = s_tensor[i, 1, 1] + s_tensor[j, 1, 1]
+                a_x += mass[j] * (s_xx * g_x + s_xy * g_y)
+                a_y += mass[j] * (s_yx * g_x + s_yy * g_y)
+                work = 0.0 + s_xx * dv_x * g_x + s_xy * dv_x * g_y + s_yx * dv_y * g_x + s_yy * dv_y * g_y
+            else:
+                s_pair = s_iso[i] + s_iso[j]
+                a_x += mass[j] * (s_pair * g_x)
+                a_y += mass[j] * (s_pair * g_y)
+                work = 0.0 + s_pair * dv_x * g_x + s_pair * dv_y * g_y
             if energy:
-                dv_x = v[j, 0] - v[i, 0] - shear_rate * d_y
-                dv_y = v[j, 1] - v[i, 1]
-                edot += 0.5 * mass[j] * (0.0 + s_pair * dv_x * g_x + s_pair * dv_y * g_y)
+                edot += 0.5 * mass[j] * work
                 if heat:
                     edot -= mass[j] * (q[i, 0] + q[j, 0]) * g_x
                     edot -= mass[j] * (q[i, 1] + q[j, 1]) * g_y

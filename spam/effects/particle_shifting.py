@@ -30,8 +30,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from spam.kernels import kernel
+from spam.kernels import kernel, weight_power
 from spam.neighbours import pair_vector
+from spam.passes import CHUNK
 from spam.core.scene.schema import Key, SceneError, non_negative, positive
 from spam.effects.base import Effect
 
@@ -61,24 +62,25 @@ def concentration_gradient(x, mass, rho, table, geometry, law, field, grad_C):
     kind, norm, h, periodic, length = geometry
     clump, power, w_dp, squared = law
     n, dim = grad_C.shape
-    for i in numba.prange(n):
-        dx = np.empty(dim)
-        g = np.zeros(dim)
-        for k in range(count[i]):
-            j = nb[i, k]
-            r2 = pair_vector(x, i, j, dim, periodic, length, dx)
-            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-            volume = mass[j] / rho[j]
-            if field.size:
-                volume *= field[j] - field[i]
-            f = volume * dw_r
-            if squared:
-                f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
-            if clump != 0.0:
-                f *= 1.0 + clump * (w / w_dp) ** power
-            for a in range(dim):
-                g[a] += f * dx[a]
-        grad_C[i, :] = g
+    for chunk in numba.prange((n + CHUNK - 1) // CHUNK):  # scratch vectors once per chunk
+        dx, g = np.empty(dim), np.empty(dim)
+        for i in range(chunk * CHUNK, min(n, (chunk + 1) * CHUNK)):
+            g[:] = 0.0
+            for k in range(count[i]):
+                j = nb[i, k]
+                r2 = pair_vector(x, i, j, dim, periodic, length, dx)
+                w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
+                volume = mass[j] / rho[j]
+                if field.size:
+                    volume *= field[j] - field[i]
+                f = volume * dw_r
+                if squared:
+                    f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
+                if clump != 0.0:
+                    f *= 1.0 + clump * weight_power(w / w_dp, power)
+                for a in range(dim):
+                    g[a] += f * dx[a]
+            grad_C[i, :] = g
 
 
 class ParticleShifting(Effect):

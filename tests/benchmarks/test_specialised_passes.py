@@ -1,44 +1,53 @@
-"""The speed-ups of spam.passes and spam.neighbours change no result: the specialised 2D isotropic force loop gives
-the general loop's accelerations and energy rates to the bit, with and without heat flux and shear."""
+"""The speed-ups of spam.passes and spam.neighbours change no result: the specialised 2D loops give the general
+loops' answers to the bit: the force loop for an isotropic and a tensor stress (accelerations and energy rates,
+with and without heat flux and shear), the gradient pass (grad v, grad T, rho_dot, <v>), and the pair forms
+(difference pressure plain, corrected and conservative, pair viscosity and conduction, own transport kernel),
+and the kernel moments of the gradient correction."""
 
 import numpy as np
 import pytest
 
 from spam import passes
+from spam.pair_forms import _pair_forms_any_dim, pair_forms
 from spam.kernels import KERNELS, normalisation
 from spam.neighbours import CellList, wrap
 
 H = 2.7
 L = np.array([21.0, 17.0])
+PERIODIC = np.array([True, True])
 
 
-def _state(seed):
+def _setup(kernel, seed=3):
+    """A random periodic arrangement, its table, summed densities and the pass geometry."""
     rng = np.random.default_rng(seed)
     n = 300
-    x = wrap(rng.uniform(0.0, 1.0, (n, 2)) * L, np.zeros(2), np.array([True, True]), L)
-    return x, rng.normal(0.0, 0.5, (n, 2)), rng.uniform(0.5, 1.5, n), rng.normal(0.0, 0.1, (n, 2))
+    x = wrap(rng.uniform(0.0, 1.0, (n, 2)) * L, np.zeros(2), PERIODIC, L)
+    nb, count = CellList(2, H, [0.0, 0.0], L, PERIODIC).build(x, n)
+    kind = KERNELS[kernel]
+    geometry = (kind, normalisation(kind, 2, H), H, PERIODIC, L)
+    mass = rng.uniform(0.5, 1.5, n)
+    rho = np.empty(n)
+    passes.density(x, mass, np.zeros(0), nb, count, geometry, rho)
+    return rng, x, mass, rho, (nb, count), geometry
 
 
 @pytest.mark.parametrize("kernel", ["lucy", "wendland_c4"])
 @pytest.mark.parametrize("heat", [False, True])
 @pytest.mark.parametrize("shear_rate", [0.0, 0.05])
-def test_isotropic_2d_loop_equals_general_loop(kernel, heat, shear_rate):
-    x, v, mass, q = _state(3)
+@pytest.mark.parametrize("stress", ["isotropic", "tensor"])
+def test_2d_force_loop_equals_general_loop(kernel, heat, shear_rate, stress):
+    rng, x, mass, rho, table, geometry = _setup(kernel)
     n = len(x)
-    periodic = np.array([True, True])
-    nb, count = CellList(2, H, [0.0, 0.0], L, periodic).build(x, n)
-    kind, norm = KERNELS[kernel], normalisation(KERNELS[kernel], 2, H)
-    rho = np.empty(n)
-    passes.density(x, mass, np.zeros(0), nb, count, (kind, norm, H, periodic, L), rho)
-    s_iso = -(rho * rho / 2) / (rho * rho)
-    q = q if heat else np.zeros((0, 0))
+    v, q = rng.normal(0.0, 0.5, (n, 2)), rng.normal(0.0, 0.1, (n, 2))
     z1, z3 = np.zeros(0), np.zeros((0, 0, 0))
+    s_iso = -(rho * rho / 2) / (rho * rho) if stress == "isotropic" else z1
+    s_tensor = rng.normal(0.0, 0.3, (n, 2, 2)) if stress == "tensor" else z3
+    q = q if heat else np.zeros((0, 0))
 
     def forces(virial):  # asking for the virial takes the general loop; its absence the specialised one
         acc, e_dot = np.empty((n, 2)), np.empty(n)
-        passes.forces((x, v, mass, rho, s_iso, z3, q, np.ones(n)), (nb, count), (kind, norm, H, periodic, L),
-                      shear_rate, (0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), z1, 4.0, 1.0), acc, e_dot, z1, z1,
-                      virial)
+        passes.forces((x, v, mass, rho, s_iso, s_tensor, q, np.ones(n)), table, geometry, shear_rate,
+                      (0.0, 0.0, 0.0, 1.0, np.zeros(0, dtype=np.bool_), z1, 4.0, 1.0), acc, e_dot, z1, z1, virial)
         return acc, e_dot
 
     acc_fast, e_dot_fast = forces(z3)
@@ -46,3 +55,66 @@ def test_isotropic_2d_loop_equals_general_loop(kernel, heat, shear_rate):
     assert np.abs(acc_fast).max() > 1e-3 and np.abs(e_dot_fast).max() > 1e-4
     assert np.array_equal(acc_fast, acc_general)
     assert np.array_equal(e_dot_fast, e_dot_general)
+
+
+@pytest.mark.parametrize("kernel", ["lucy", "wendland_c4"])
+@pytest.mark.parametrize("shear_rate", [0.0, 0.05])
+@pytest.mark.parametrize("outputs", ["all", "grad_T only"])
+def test_2d_gradient_pass_equals_general_pass(kernel, shear_rate, outputs):
+    rng, x, mass, rho, table, geometry = _setup(kernel)
+    n = len(x)
+    fields = (x, rng.normal(0.0, 0.5, (n, 2)), rng.uniform(0.5, 1.5, n), mass, rho)
+    every = outputs == "all"
+
+    def run(gradient_pass):
+        out = (np.empty((n, 2, 2)) if every else np.zeros((0, 0, 0)), np.empty((n, 2)),
+               np.empty(n) if every else np.zeros(0), np.empty((n, 2)) if every else np.zeros((0, 0)))
+        gradient_pass(fields, table, geometry, shear_rate, *out)
+        return out
+
+    fast, general = run(passes.gradients), run(passes._gradients_any_dim)
+    assert np.abs(fast[1]).max() > 1e-3
+    for a, b in zip(fast, general):
+        assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("pressure", ["off", "difference", "corrected", "conservative"])
+@pytest.mark.parametrize("transport", ["same", "wendland_c4"])
+@pytest.mark.parametrize("shear_rate", [0.0, 0.05])
+def test_2d_pair_forms_equal_general_loop(pressure, transport, shear_rate):
+    rng, x, mass, rho, table, geometry = _setup("lucy")
+    n = len(x)
+    fields = (x, rng.normal(0.0, 0.5, (n, 2)), rng.uniform(0.5, 1.5, n), mass, rho)
+    P = rng.uniform(0.5, 1.5, n) if pressure != "off" else np.zeros(0)
+    correction = np.eye(2) + rng.normal(0.0, 0.1, (n, 2, 2)) if pressure == "corrected" else np.zeros((0, 0, 0))
+    t_kind = KERNELS[transport] if transport != "same" else -1
+    t_norm = normalisation(t_kind, 2, H) if transport != "same" else 0.0
+    form = (P, correction, pressure == "conservative", rng.uniform(0.1, 0.2, n), rng.uniform(0.0, 0.1, n),
+            rng.uniform(0.1, 0.2, n), (t_kind, t_norm))
+
+    acc0, e_dot0 = rng.normal(0.0, 1.0, (n, 2)), rng.normal(0.0, 1.0, n)  # the forms add to what is there
+    none = np.zeros((0, 0))
+
+    def run(loop, *source):
+        acc, e_dot = acc0.copy(), e_dot0.copy()
+        loop(fields, form, table, geometry, shear_rate, *source, acc, e_dot, none, none)
+        return acc, e_dot
+
+    acc_fast, e_dot_fast = run(pair_forms, np.zeros(0, dtype=np.int64))
+    acc_general, e_dot_general = run(_pair_forms_any_dim, np.zeros(0, dtype=np.int64))
+    assert np.abs(acc_fast - acc0).max() > 1e-3 and np.abs(e_dot_fast - e_dot0).max() > 1e-4
+    assert np.array_equal(acc_fast, acc_general)
+    assert np.array_equal(e_dot_fast, e_dot_general)
+
+
+@pytest.mark.parametrize("kernel", ["lucy", "wendland_c4"])
+def test_2d_kernel_moments_equal_general_loop(kernel):
+    from spam.gradient_correction import _kernel_moments_any_dim, kernel_moments
+
+    rng, x, mass, rho, table, geometry = _setup(kernel)
+    n = len(x)
+    fast, general = (np.empty((n, 2)), np.empty((n, 2, 2))), (np.empty((n, 2)), np.empty((n, 2, 2)))
+    kernel_moments(x, mass, rho, table, geometry, *fast)
+    _kernel_moments_any_dim(x, mass, rho, table, geometry, *general)
+    assert np.abs(fast[1] - np.eye(2)).max() > 1e-3  # a disordered arrangement
+    assert np.array_equal(fast[0], general[0]) and np.array_equal(fast[1], general[1])
