@@ -42,9 +42,9 @@ def _measure(scene_file, overrides, steps, repeats, threads):
         state["t"] += dt
 
     advance()  # compile outside the timing
-    calls = rates.calls["forces"]
+    calls = rates.calls["evaluations"]
     advance()
-    per_step = rates.calls["forces"] - calls
+    per_step = rates.calls["evaluations"] - calls
     seconds = best_time(advance, repeats, steps)
     neighbours = float(rates.evaluate(state["y"], state["t"])["count"].mean())
     return model.n_mobile, neighbours, per_step / seconds, seconds * scene.time.t_end / dt, scene.time.t_end

@@ -124,7 +124,7 @@ class PairRates:
         self.needs = frozenset().union(*(e.needs for e in self.effects))
         self.reference_x = np.zeros(n)  # initial x of each particle, where the windows act
         self.ncomp = state_columns(self.effects, 2 * self.D)
-        self.calls = {"forces": 0}
+        self.calls = {"forces": 0, "evaluations": 0}
         self.allocated = set()
 
     def evaluate(self, y, t, with_energies=False):
@@ -142,6 +142,7 @@ class PairRates:
         virial = np.empty((N, D, D)) if with_energies or "virial" in self.needs else EMPTY3
         pair_forces(X, self.mass, (nb, count), self.geometry, self.potential, N - self.fixed, acc, energy, virial)
         self.calls["forces"] += 1
+        self.calls["evaluations"] += 1
         ev = BodyTerms(acc, v, t, N, self.reference_x, self.mass, y, virial, with_energies)
         for term in self.body:
             term(ev)

@@ -75,7 +75,7 @@ class Rates:
         self.after_step = [e.after_step for e in model.effects if hasattr(e, "after_step")]
         self.reflection_energy = 0.0  # energy added by particles reflected at mirrors, summed over the run
         self.step_time = 0.0  # the time of the last post_step (rules that act after a step may depend on it)
-        self.calls = Counter()  # pass name -> number of calls
+        self.calls = Counter()  # pass name (and "evaluations") -> number of calls
         self.allocated = set()  # names of intermediate fields ever allocated
 
     def internal_energy(self, y: np.ndarray) -> np.ndarray:
@@ -133,6 +133,7 @@ class Rates:
     def evaluate(self, y, t, with_energies=False, summed_density=False):
         """All per-particle fields at state y, time t (dict); the rates are under 'dy'.
         `summed_density` sums the density even when the scene integrates the continuity equation."""
+        self.calls["evaluations"] += 1
         with threads_for(y.shape[0]):
             ev = Evaluation(self, y, t, with_energies)
             self._neighbours(ev)
@@ -261,13 +262,15 @@ class Rates:
         m, N, D = self.m, ev.N, self.D
         self._stage("pair_terms", ev)
         terms = ev.forces_terms
-        ev.acc = np.empty((N, D))
-        ev.e_dot = np.empty(N) if m.evolves_energy else EMPTY1
-        ev.virial = np.empty((N, D, D)) if ev.with_energies or "virial" in self.needs else EMPTY3
-        passes.forces((ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound), (ev.nb, ev.count),
-                      ev.geometry, self.shear_rate, terms.packed(ev.ghost_mirror),
-                      ev.acc, ev.e_dot, terms.core_energy, terms.mirror_energy, ev.virial)
-        self.calls["forces"] += 1
+        ev.acc = np.zeros((N, D))
+        ev.e_dot = np.zeros(N) if m.evolves_energy else EMPTY1
+        ev.virial = np.zeros((N, D, D)) if ev.with_energies or "virial" in self.needs else EMPTY3
+        # the book's forms, unless every one of their terms is zero (the difference pressure with pair transport)
+        if terms.active or ev.s_tensor.size or ev.q.size or ev.s_iso.any():
+            passes.forces((ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound),
+                          (ev.nb, ev.count), ev.geometry, self.shear_rate, terms.packed(ev.ghost_mirror),
+                          ev.acc, ev.e_dot, terms.core_energy, terms.mirror_energy, ev.virial)
+            self.calls["forces"] += 1
         account = ev.source is not None
         ev.pair_heat, ev.pair_work = (np.empty((N, 2 * D)), np.empty((N, 2 * D))) if account and \
             ev.pair_form.active else (EMPTY2, EMPTY2)

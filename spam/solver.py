@@ -325,7 +325,7 @@ def particle_mesh(rates, model, y, t):
 def counters(rates, model, wall_seconds: float) -> dict:
     """The passes run, the fields allocated, and the throughput: the fluid's particle-updates (fixed wall
     particles are overhead) per second."""
-    updates = rates.calls["forces"] * model.n_mobile
+    updates = rates.calls["evaluations"] * model.n_mobile
     return {"passes": dict(rates.calls), "allocated": sorted(rates.allocated), "particle_updates": updates,
             "particle_updates_per_second": updates / max(wall_seconds, 1e-12)}
 

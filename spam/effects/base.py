@@ -158,6 +158,10 @@ class ForceTerms:
         self.art_R, self.art_n, self.art_w = EMPTY1, 4.0, 1.0  # Monaghan's artificial stress
         self.core_energy, self.mirror_energy = EMPTY1, EMPTY1  # the core potential's energies, when asked for
 
+    @property
+    def active(self) -> bool:
+        return bool(self.av_linear or self.av_quadratic or self.core_eps or self.art_R.size)
+
     def packed(self, is_ghost_mirror) -> tuple:
         return (self.av_linear, self.av_quadratic, self.core_eps, self.core_sigma, is_ghost_mirror, self.art_R,
                 self.art_n, self.art_w)

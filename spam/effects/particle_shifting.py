@@ -31,7 +31,7 @@ import numba
 import numpy as np
 
 from spam.kernels import kernel, weight_power
-from spam.neighbours import pair_vector
+from spam.neighbours import pair_vector, separation
 from spam.passes import CHUNK
 from spam.core.scene.schema import Key, SceneError, non_negative, positive
 from spam.effects.base import Effect
@@ -50,17 +50,60 @@ SCHEMA = {
 }
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True)
 def concentration_gradient(x, mass, rho, table, geometry, law, field, grad_C):
     """grad_C_i = sum_j (m_j / rho_j) [1 + clump (w_ij / w_dp)^power] grad_i w_ij, the direction a particle
     is shifted away from (images and wall particles included as neighbours); `squared`: the transport-velocity
     weight sum_j (V_i^2 + V_j^2) / m_i grad_i w_ij instead; with a `field` (one value per point, else empty) each
     V_j times (field_j - field_i): the field's difference-form gradient [book 3.12], grad rho for the correction
-    of an integrated density (with clump = 0 and not squared). table = (nb, count), geometry = (kernel, norm, h, periodic, length), law = (clump, power,
-    w_dp, squared), read-only; grad_C, written, stays a flat argument."""
+    of an integrated density (with clump = 0 and not squared). table = (nb, count), geometry = (kernel, norm, h,
+    periodic, length), law = (clump, power, w_dp, squared), read-only; grad_C, written, stays a flat argument. 2D
+    runs the scalar form `_concentration_gradient_2d`."""
+    if grad_C.shape[1] == 2:
+        _concentration_gradient_2d(x, mass, rho, table, geometry, law, field, grad_C)
+    else:
+        _concentration_gradient_any_dim(x, mass, rho, table, geometry, law, field, grad_C)
+
+
+@numba.njit(cache=True, inline="always")
+def _pair_weight(i, j, mass, rho, field, law, w, dw_r):
+    """The pair's factor f of grad_C_i = sum_j f (x_i - x_j) (`concentration_gradient`)."""
+    clump, power, w_dp, squared = law
+    volume = mass[j] / rho[j]
+    if field.size:
+        volume *= field[j] - field[i]
+    f = volume * dw_r
+    if squared:
+        f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
+    if clump != 0.0:
+        f *= 1.0 + clump * weight_power(w / w_dp, power)
+    return f
+
+
+@numba.njit(cache=True, parallel=True)
+def _concentration_gradient_2d(x, mass, rho, table, geometry, law, field, grad_C):
+    """`concentration_gradient` in 2D with scalar sums: the same operations in the same order as the general loop,
+    so identical to the bit (tests/benchmarks/test_specialised_passes.py)."""
     nb, count = table
     kind, norm, h, periodic, length = geometry
-    clump, power, w_dp, squared = law
+    for i in numba.prange(grad_C.shape[0]):
+        g_x, g_y = 0.0, 0.0
+        for k in range(count[i]):
+            j = nb[i, k]
+            d_x = separation(x, i, j, 0, periodic, length)
+            d_y = separation(x, i, j, 1, periodic, length)
+            w, dw_r, _ = kernel(kind, norm, h, np.sqrt(0.0 + d_x * d_x + d_y * d_y))
+            f = _pair_weight(i, j, mass, rho, field, law, w, dw_r)
+            g_x += f * d_x
+            g_y += f * d_y
+        grad_C[i, 0], grad_C[i, 1] = g_x, g_y
+
+
+@numba.njit(cache=True, parallel=True)
+def _concentration_gradient_any_dim(x, mass, rho, table, geometry, law, field, grad_C):
+    """`concentration_gradient` in any dimension, with scratch vectors per chunk of particles."""
+    nb, count = table
+    kind, norm, h, periodic, length = geometry
     n, dim = grad_C.shape
     for chunk in numba.prange((n + CHUNK - 1) // CHUNK):  # scratch vectors once per chunk
         dx, g = np.empty(dim), np.empty(dim)
@@ -70,14 +113,7 @@ def concentration_gradient(x, mass, rho, table, geometry, law, field, grad_C):
                 j = nb[i, k]
                 r2 = pair_vector(x, i, j, dim, periodic, length, dx)
                 w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-                volume = mass[j] / rho[j]
-                if field.size:
-                    volume *= field[j] - field[i]
-                f = volume * dw_r
-                if squared:
-                    f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
-                if clump != 0.0:
-                    f *= 1.0 + clump * weight_power(w / w_dp, power)
+                f = _pair_weight(i, j, mass, rho, field, law, w, dw_r)
                 for a in range(dim):
                     g[a] += f * dx[a]
             grad_C[i, :] = g

@@ -2,12 +2,14 @@
 loops' answers to the bit: the force loop for an isotropic and a tensor stress (accelerations and energy rates,
 with and without heat flux and shear), the gradient pass (grad v, grad T, rho_dot, <v>), and the pair forms
 (difference pressure plain, corrected and conservative, pair viscosity and conduction, own transport kernel),
-and the kernel moments of the gradient correction."""
+and the kernel moments of the gradient correction and the shifting's concentration gradient."""
 
 import numpy as np
 import pytest
 
 from spam import passes
+from spam.effects.particle_shifting import _concentration_gradient_any_dim, concentration_gradient
+from spam.gradient_correction import _kernel_moments_any_dim, kernel_moments
 from spam.pair_forms import _pair_forms_any_dim, pair_forms
 from spam.kernels import KERNELS, normalisation
 from spam.neighbours import CellList, wrap
@@ -109,8 +111,6 @@ def test_2d_pair_forms_equal_general_loop(pressure, transport, shear_rate):
 
 @pytest.mark.parametrize("kernel", ["lucy", "wendland_c4"])
 def test_2d_kernel_moments_equal_general_loop(kernel):
-    from spam.gradient_correction import _kernel_moments_any_dim, kernel_moments
-
     rng, x, mass, rho, table, geometry = _setup(kernel)
     n = len(x)
     fast, general = (np.empty((n, 2)), np.empty((n, 2, 2))), (np.empty((n, 2)), np.empty((n, 2, 2)))
@@ -118,3 +118,17 @@ def test_2d_kernel_moments_equal_general_loop(kernel):
     _kernel_moments_any_dim(x, mass, rho, table, geometry, *general)
     assert np.abs(fast[1] - np.eye(2)).max() > 1e-3  # a disordered arrangement
     assert np.array_equal(fast[0], general[0]) and np.array_equal(fast[1], general[1])
+
+
+@pytest.mark.parametrize("law", ["sun", "lind", "tvf", "field"])
+def test_2d_concentration_gradient_equals_general_loop(law):
+    rng, x, mass, rho, table, geometry = _setup("lucy")
+    n = len(x)
+    weights = {"sun": (0.2, 4.0, 0.1, False), "lind": (0.0, 4.0, 0.1, False), "tvf": (0.0, 4.0, 0.1, True),
+               "field": (0.0, 4.0, 1.0, False)}[law]
+    field = rho if law == "field" else np.zeros(0)
+    fast, general = np.empty((n, 2)), np.empty((n, 2))
+    concentration_gradient(x, mass, rho, table, geometry, weights, field, fast)
+    _concentration_gradient_any_dim(x, mass, rho, table, geometry, weights, field, general)
+    assert np.abs(fast).max() > 1e-4
+    assert np.array_equal(fast, general)

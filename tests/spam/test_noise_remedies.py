@@ -104,17 +104,23 @@ def test_shifting_evens_out_a_disordered_arrangement():
     result = solver.run(scene, progress=False)
     spread = result.rates.evaluate(result.state, 0.0)["rho"].std()
     assert spread < 0.6 * spread0
-    assert result.counters["passes"]["shifting"] == result.counters["passes"]["forces"]
+    assert result.counters["passes"]["shifting"] == result.counters["passes"]["evaluations"]
+    assert "forces" not in result.counters["passes"]  # no term of the book's forms: the pass is not run
 
 
 def test_unlisted_remedies_cost_nothing():
-    """The book's scheme runs no pair-form or shifting pass; the pair viscosity needs no gradient pass."""
+    """The book's scheme runs no pair-form or shifting pass; the pair viscosity needs no gradient pass; with the
+    difference pressure as well, the book's force pass is not run."""
     r = solver.run(load_scene(fluid(n=8, steps=4, effects={"pressure": {}, "viscosity": {"nu": 0.25}})),
                    progress=False)
     assert "pair_forms" not in r.counters["passes"] and "shifting" not in r.counters["passes"]
     r = solver.run(load_scene(fluid(n=8, steps=4, effects={"pressure": {}, **VISCOUS})), progress=False)
     assert "gradients" not in r.counters["passes"]  # the pair form needs no velocity gradient
     assert r.counters["passes"]["pair_forms"] == r.counters["passes"]["forces"]
+    r = solver.run(load_scene(fluid(n=8, steps=4, effects={"pressure": {"form": "difference"}, **VISCOUS})),
+                   progress=False)
+    assert r.counters["passes"]["pair_forms"] == r.counters["passes"]["evaluations"]
+    assert "forces" not in r.counters["passes"]  # every term of the book's forms is zero: not run
 
 
 def test_remedy_names_compose_and_touch_only_listed_effects():
