@@ -11,7 +11,7 @@ import signal
 import sys
 from pathlib import Path
 
-from comparisons.figures import FIGURES
+from comparisons.figures import ALIASES, FIGURES, resolve
 from comparisons.options import (EXIT_CODES, OptionError, Parser, bench_threads, json_file, memory_size,
                                  not_applicable, output_folder, positive_float, positive_int, threads)
 from comparisons.outputs import Staged
@@ -123,8 +123,10 @@ def cmd_reproduce(args) -> int:
     if args.list or not args.figure:
         for name, (_, doc) in sorted(FIGURES.items()):
             print(f"{name:12s} {doc}")
+        for name, drawn_by in sorted(ALIASES.items()):
+            print(f"{name:12s} drawn by {drawn_by}")
         return 0
-    names = sorted(FIGURES) if args.figure == "all" else [args.figure]
+    names = sorted(FIGURES) if args.figure == "all" else [resolve(args.figure)]
     outs = {name: Path(args.out or "runs") / f"reproduce-{name}" if args.figure == "all" else
             Path(args.out or Path("runs") / f"reproduce-{name}") for name in names}
     for out in outs.values():
@@ -455,7 +457,7 @@ def _reproduce(sub) -> None:
     f = sub.add_parser("reproduce", help="reproduce a book figure: PNGs, CSVs and summary.json",
                        description="Reproduce FIGURE; write PNGs, the CSV behind each, and DIR/summary.json listing "
                                    "every quantity compared with the book as {name, book, ours, relative_difference}.")
-    f.add_argument("figure", nargs="?", choices=sorted(FIGURES) + ["all"], metavar="FIGURE",
+    f.add_argument("figure", nargs="?", choices=sorted(FIGURES) + sorted(ALIASES) + ["all"], metavar="FIGURE",
                    help="figure name (see --list), or 'all'")
     f.add_argument("--out", metavar="DIR", help="output folder (default runs/reproduce-<figure>; with 'all', "
                                                  "the parent of one folder per figure)")

@@ -54,6 +54,14 @@ FIGURES: dict[str, tuple[str, str]] = {
     "fig6.1": ("comparisons.figures.grid:figure_6_1", "coexisting two-roll and four-roll Rayleigh-Benard states (book 6.2)"),
 }
 
+#: book figures drawn by another entry's runs: `spamcv reproduce fig7.4` makes fig7.3, which draws both
+ALIASES: dict[str, str] = {"fig7.4": "fig7.3", "fig7.8": "fig7.9", "fig8.4": "fig7.6"}
+
+
+def resolve(name: str) -> str:
+    """The FIGURES entry that draws book figure `name`."""
+    return ALIASES.get(name, name)
+
 
 def figure_function(name: str):
     if name not in FIGURES:

@@ -28,3 +28,16 @@ def test_make_writes_the_summary(tmp_path, monkeypatch):
 
 def _figure(out, quick):
     return [{"name": "x", "book": 1.0, "ours": 1.0, "relative_difference": 0.0}]
+
+
+def test_book_figures_drawn_by_another_entry_reproduce_through_it(tmp_path, monkeypatch, capsys):
+    """`spamcv reproduce fig7.4` (drawn with Fig. 7.3 from the same runs) makes fig7.3; --list names the aliases."""
+    from comparisons.cli import main
+
+    assert all(target in figures.FIGURES for target in figures.ALIASES.values())
+    made = []
+    monkeypatch.setattr(figures, "make", lambda name, out, quick: made.append(name) or [])
+    assert main(["reproduce", "fig7.4", "--out", str(tmp_path / "f"), "--threads", "1"]) == 0
+    assert made == ["fig7.3"]
+    assert main(["reproduce", "--list"]) == 0
+    assert "fig8.4       drawn by fig7.6" in capsys.readouterr().out
