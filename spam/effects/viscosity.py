@@ -47,10 +47,11 @@ class Viscosity(Effect):
             return
         gv = ev.extend("velocity_gradient", ev.grad_v)
         eta, lam = self.coefficients(ev.rho_all)
-        div = np.trace(gv, axis1=1, axis2=2)
-        sigma = ev.tensor_stress()
-        ev.sigma = sigma + (np.asarray(lam) * div)[:, None, None] * np.eye(ev.D) + \
-            eta[:, None, None] * (gv + gv.transpose(0, 2, 1))
+        sigma = ev.tensor_stress()  # in place: sigma + lambda div(v) I + eta (grad v + grad v^T)
+        bulk = lam * np.trace(gv, axis1=1, axis2=2)
+        for a in range(ev.D):
+            sigma[:, a, a] += bulk
+        sigma += eta[:, None, None] * (gv + gv.transpose(0, 2, 1))
 
     def pair_terms(self, ev):
         if self.pair:  # A = eta - lambda, B = (D + 2)(lambda + eta) of the pair form
