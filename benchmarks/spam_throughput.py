@@ -247,16 +247,22 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
     return rows
 
 
+#: the remedy set of the Rayleigh-Benard comparison's converging rows (README, issue 15)
+REMEDY_WORKLOAD = "recommended+gradient-correction+shifting"
+
+
 def _rayleigh_benard(threads: list[int], repeats: int, N: int = 5000) -> list[dict]:
     """Rows for the Rayleigh-Benard comparison's workload (viscosity, conduction, gravity, dynamic mirrors; book
-    5.10 scaled to N): RK4 steps with the default skin and with skin 0, particle-updates/s = 4 N / step time."""
+    5.10 scaled to N): RK4 steps of the book's scheme with the default skin and with skin 0, and of the remedy set
+    the comparison's best rows use (REMEDY_WORKLOAD); particle-updates/s = 4 N / step time."""
     from comparisons.rayleigh_benard import spam_scene
     from spam.integrators import rk4
     from spam.solver import initial_state
 
     cases = {}
-    for label, skin in (("spam Rayleigh-Benard", None), ("spam Rayleigh-Benard, skin 0", 0.0)):
-        base = spam_scene(N, 3.0, "dynamic")
+    for label, skin, remedy in (("spam Rayleigh-Benard", None, "book"), ("spam Rayleigh-Benard, skin 0", 0.0, "book"),
+                                (f"spam Rayleigh-Benard, {REMEDY_WORKLOAD}", None, REMEDY_WORKLOAD)):
+        base = spam_scene(N, 3.0, "dynamic", remedy=remedy)
         y, model, rates = initial_state(base if skin is None else base.replace({"resolution.skin": skin}))
         cases[label] = (y, rates)
     best = {}
