@@ -185,6 +185,11 @@ PAIR_PASSES = {"spam pressure": 2, "spam pressure, skin 0": 2, "spam pressure + 
                WALK_LABEL: 2}
 
 
+#: a pause after each change of thread count: OpenMP's idle workers spin-wait for some milliseconds after a
+#: parallel region, and a one-thread timing started in that while is charged their CPU time (measured: twice its own)
+SETTLE_S = 0.2
+
+
 def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[dict]:
     """Rows for one lattice: ours without and with heat conduction, and the C reference, per thread count.
 
@@ -215,6 +220,7 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
             numba.set_num_threads(t)
             c_ref.set_threads(t)
             walk.set_threads(t)
+            time.sleep(SETTLE_S)
             for label, timed in cases.items():
                 for quantity, fn in timed.items():
                     calls = steps if quantity == "rk4_step" else 1
@@ -269,6 +275,7 @@ def _rayleigh_benard(threads: list[int], repeats: int, N: int = 5000) -> list[di
     for repeat in range(repeats + 1):
         for t in threads:
             numba.set_num_threads(t)
+            time.sleep(SETTLE_S)
             for label, (y, rates) in cases.items():
                 start = time.perf_counter()
                 rates.post_step(rk4(rates, y.copy(), 0.0, 0.2), 0.2)

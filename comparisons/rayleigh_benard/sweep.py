@@ -89,13 +89,14 @@ def predicted_seconds(runs, t_book: float, dt: float, updates_per_second: float,
     return out
 
 
-def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2) -> float:
+def measure_throughput(walls="dynamic", sides="rigid", N=1250, dt=0.2, remedy="book") -> float:
     """Particle-updates per second (one update = one right-hand-side evaluation of one particle) of full RK4 steps
-    of the Rayleigh-Benard scene at N, compiled code, with the time loop's per-step work, for at least a second."""
+    of the Rayleigh-Benard scene at N with particle scheme `remedy`, compiled code, with the time loop's per-step
+    work, for at least a second."""
     from spam.integrators import EVALUATIONS, INTEGRATORS
     from spam.solver import initial_state
 
-    y, model, rates = initial_state(spam_scene(N, 3.0, walls, sides))
+    y, model, rates = initial_state(spam_scene(N, 3.0, walls, sides, remedy=remedy))
     rk4 = INTEGRATORS["rk4"]
     y = rates.post_step(rk4(rates, y, 0.0, dt), dt)
     start, steps = time.perf_counter(), 0
@@ -250,16 +251,22 @@ def _predicted_costs(cases: list[Case], options: Options, store: RunStore, start
     if not todo:
         echo(f"every run of the sweep is in the run store {store.folder}: all reused")
         return [0.0] * len(cases)
-    # per evaluation, so probed at the default dt: at a --dt beyond the stable step the probe itself would blow up
-    rate = measure_throughput(todo[0].walls, options.sides)
-    cost = [left * predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, rate, c.integrator)[0]
-            for c, (_, left) in zip(cases, plans)]
+    # per evaluation, so probed at the default dt: at a --dt beyond the stable step the probe itself would blow up;
+    # once per particle scheme, whose passes set the cost of an evaluation (the book's is the cheapest)
+    rates = {c.remedy: None for c in todo}
+    for remedy in rates:
+        rates[remedy] = measure_throughput(todo[0].walls, options.sides, remedy=remedy)
+    rate = min(rates.values())
+    cost = [left * predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, rates.get(c.remedy, rate),
+                                     c.integrator)[0] for c, (_, left) in zip(cases, plans)]
     said = [plan if plan == "reused" else f"{s:.0f} s" + ("" if plan == "new" else f" ({plan})")
             for s, (plan, _) in zip(cost, plans)]
-    echo(f"measured {rate:.3g} particle-updates/s; predicted cost of the sweep (N^1.5 at fixed h/dx): "
+    echo("measured " + ", ".join(f"{r:.3g} particle-updates/s ({remedy})" for remedy, r in rates.items())
+         + "; predicted cost of the sweep (N^1.5 at fixed h/dx): "
          + ", ".join(f"{c}: {what}" for c, what in zip(cases, said)) + f"; total {sum(cost):.0f} s")
     for c, s in zip(cases, cost):  # the measured speed refuses a sweep that would not end
-        require_eta(s * rate, f"the run at {c}", per_second=rate)
+        speed = rates.get(c.remedy, rate)
+        require_eta(s * speed, f"the run at {c}", per_second=speed)
     return cost
 
 

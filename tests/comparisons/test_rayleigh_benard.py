@@ -203,6 +203,26 @@ def test_a_sweep_that_would_not_end_is_refused_before_its_runs(tmp_path, grid, m
         rb.compare(rb.cases_of([(450, 3.0)]), rb.Options(), 100, tmp_path, progress=False, echo=lambda *_: None)
 
 
+def test_the_predicted_cost_is_measured_per_particle_scheme(tmp_path, grid, monkeypatch):
+    """Each particle scheme of a sweep is timed on its own, and its runs are costed at its own speed: a scheme
+    half as fast is predicted to take twice as long (the probe once used the book's scheme for every run)."""
+    rb.write_cache(grid, tmp_path / "cache")
+    speeds = {"book": 2e6, "recommended": 1e6}
+    probed = []
+
+    def probe(*_, remedy="book", **__):
+        probed.append(remedy)
+        return speeds[remedy]
+
+    monkeypatch.setattr(sweep, "measure_throughput", probe)
+    said = []
+    cost = sweep._predicted_costs(rb.cases_of([(450, 3.0)], remedies=("book", "recommended")), rb.Options(),
+                                  sweep.RunStore(tmp_path / "runs"), "rest", said.append)
+    assert probed == ["book", "recommended"]
+    assert cost[1] == pytest.approx(2.0 * cost[0]) and cost[0] > 0.0
+    assert "(recommended)" in said[0]
+
+
 def test_average_uses_the_runs_weight_function():
     """The f0 average onto the grid uses the run's own kernel and h: a value carried by one particle reaches a
     point 2.5 away at h = 3 (w > 0 inside h) and not at h = 2, and a linear field is reproduced in the interior
