@@ -18,7 +18,7 @@ from comparisons.figures.comparison_plots import ke_histories
 from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry, write_csv
 from spam.core.jsonio import nan_for_null
-from spam.core.result import read_result
+from spam.core.result import read_result, scene_name
 
 MIRRORS = ("static", "dynamic")
 
@@ -47,6 +47,11 @@ def book_runs(out: Path, quick: bool, remedy: str = "book") -> tuple[dict, Path]
 
 def _spam_rows(report):
     return {r["walls"]: r for r in report["rows"] if r["solver"] == "spam"}
+
+
+def _run_folder(report, target: Path, row: dict) -> Path:
+    """The run store folder of the SPAM run behind `row` (matched by its scene, which names walls and scheme)."""
+    return next(target / f for f in report["run_dirs"].values() if scene_name(read_result(target / f)) == row["scene"])
 
 
 def figure_5_12(out: Path, quick: bool, remedy: str = "book") -> list[dict]:
@@ -92,9 +97,9 @@ def figure_5_10(out: Path, quick: bool) -> list[dict]:
     entries = []
     spam = _spam_rows(report)
     for ax, walls in zip(axes, MIRRORS):
-        label = next(k for k in report["run_dirs"] if k.endswith(walls))
-        run = read_result(target / report["run_dirs"][label])
-        state = np.load(target / report["run_dirs"][label] / run["snapshots"][-1]["npz"])
+        folder = _run_folder(report, target, spam[walls])
+        run = read_result(folder)
+        state = np.load(folder / run["snapshots"][-1]["npz"])
         x, v = state["x"], state["v"]
         scale = rb.H0 / rb.box_height(x.shape[0])
         ax.plot(x[:, 0], x[:, 1], ".", ms=1.5, color="0.6")

@@ -16,6 +16,7 @@ from comparisons.figures.plot import plt, save
 from comparisons.report import book_entry, write_csv
 from comparisons.solids import ball_through, neck_position
 from spam.core.paths import SCENES
+from spam.effects import windows_of
 
 #: tension load time of the figures: the book's 20 000 costs hours here (see README), 2000 is still quasi-static
 #: (about 25 sound crossings of the bar); --quick uses 300
@@ -82,7 +83,7 @@ def figure_9_3(out: Path, quick: bool) -> list[dict]:
         "output.every": max(1, steps // 400)})
     x0 = result.snapshot_arrays(0)["y"][:, :2]
     length0, width0 = np.ptp(x0[:, 0]) + 1.0, np.ptp(x0[:, 1]) + np.sqrt(3.0) / 2.0
-    windows = result.rates.windows
+    windows = windows_of(scene)  # the load the run's body-force unit applies (spam/effects/body_force_windows.py)
     right_profile = float((result.model.mass * windows.profile(x0[:, 0]))[x0[:, 0] > 0].sum())
     rows = []
     for k in range(len(result.snapshots)):
