@@ -253,19 +253,19 @@ def _predicted_costs(cases: list[Case], options: Options, store: RunStore, start
         return [0.0] * len(cases)
     # per evaluation, so probed at the default dt: at a --dt beyond the stable step the probe itself would blow up;
     # once per particle scheme, whose passes set the cost of an evaluation (the book's is the cheapest)
-    rates = {c.remedy: None for c in todo}
-    for remedy in rates:
-        rates[remedy] = measure_throughput(todo[0].walls, options.sides, remedy=remedy)
-    rate = min(rates.values())
-    cost = [left * predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, rates.get(c.remedy, rate),
+    speeds = {c.remedy: None for c in todo}
+    for remedy in speeds:
+        speeds[remedy] = measure_throughput(todo[0].walls, options.sides, remedy=remedy)
+    slowest = min(speeds.values())
+    cost = [left * predicted_seconds([(c.N, c.h_dx)], options.t_book, options.dt, speeds.get(c.remedy, slowest),
                                      c.integrator)[0] for c, (_, left) in zip(cases, plans)]
     said = [plan if plan == "reused" else f"{s:.0f} s" + ("" if plan == "new" else f" ({plan})")
             for s, (plan, _) in zip(cost, plans)]
-    echo("measured " + ", ".join(f"{r:.3g} particle-updates/s ({remedy})" for remedy, r in rates.items())
+    echo("measured " + ", ".join(f"{r:.3g} particle-updates/s ({remedy})" for remedy, r in speeds.items())
          + "; predicted cost of the sweep (N^1.5 at fixed h/dx): "
          + ", ".join(f"{c}: {what}" for c, what in zip(cases, said)) + f"; total {sum(cost):.0f} s")
     for c, s in zip(cases, cost):  # the measured speed refuses a sweep that would not end
-        speed = rates.get(c.remedy, rate)
+        speed = speeds.get(c.remedy, slowest)
         require_eta(s * speed, f"the run at {c}", per_second=speed)
     return cost
 
