@@ -17,7 +17,7 @@ from comparisons.rayleigh_benard.reference import GridReference, grid_reference
 from comparisons.rayleigh_benard.report import COLUMNS, SHOWN, fits, work_precision
 from comparisons.rayleigh_benard.scaling import H0, M0, box_height, joint_h, rb_n, spam_scene
 from comparisons.runstore import RunStore
-from spam.core.result import read_result, scene_name
+from spam.core.result import deferred_interrupts, read_result, scene_name
 from spam.core.result.provenance import code_version
 
 #: default particle numbers of each sweep, and the smoothing lengths in lattice spacings
@@ -214,6 +214,12 @@ class Comparison:
         self.write()
 
     def write(self):
+        """Rows, JSON and plots, written whole: Ctrl-C or SIGTERM during the writing (the plots' first import of
+        matplotlib among it, which an interrupt leaves half done) waits for its end and is delivered then."""
+        with deferred_interrupts():
+            self._write()
+
+    def _write(self):
         from comparisons.report import write_csv
         from spam.core.jsonio import write_json
 

@@ -192,6 +192,30 @@ def test_interrupted_sweep_keeps_finished_rows(tmp_path, grid, monkeypatch):
     assert len(json.loads((tmp_path / "comparison.json").read_text())["rows"]) == 2
 
 
+def test_an_interrupt_while_the_comparison_is_written_waits_for_its_end(tmp_path, grid, monkeypatch):
+    """Ctrl-C in the middle of writing the rows (once: inside the first CSV) is held until rows.csv,
+    work_precision.csv and comparison.json are all written, then raised (a SIGTERM during the plots' first import
+    of matplotlib once left it half imported, and the exit code 1 with a traceback)."""
+    import os
+    import signal
+
+    from comparisons import report
+
+    real, calls = report.write_csv, []
+
+    def interrupted(*args, **kwargs):
+        if not calls:
+            os.kill(os.getpid(), signal.SIGINT)
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(report, "write_csv", interrupted)
+    table = sweep.Comparison(tmp_path, grid, rb.Options())
+    with pytest.raises(KeyboardInterrupt):
+        table.write()
+    assert {p.name for p in tmp_path.iterdir()} >= {"rows.csv", "work_precision.csv", "comparison.json"}
+
+
 def test_a_sweep_that_would_not_end_is_refused_before_its_runs(tmp_path, grid, monkeypatch):
     """At the measured speed the predicted cost of each run is checked before the first one starts."""
     from spam.core.scene import SceneError

@@ -158,7 +158,7 @@ def _kill_worker_at_first_checkpoint(runs, killed, seconds=120.0):
 
 @pytest.mark.parametrize("kind", ["processes", "dask"])
 def test_a_sweep_whose_worker_is_killed_resumes(tmp_path, grid, one_thread, kind):
-    """The worker running a sweep's run is SIGKILLed after the run's first checkpoint (step 10 of 90). On
+    """The worker running a sweep's run is SIGKILLed after the run's first checkpoint (every 10 steps of 90). On
     processes the sweep stops with one line that says to run it again, and run again it resumes the run from the
     checkpoint; on Dask the cluster gives the run to a new worker, which resumes it, and the sweep ends by
     itself. Either way the row and the run's series are those of the uninterrupted serial sweep."""
@@ -182,7 +182,9 @@ def test_a_sweep_whose_worker_is_killed_resumes(tmp_path, grid, one_thread, kind
     assert any("resuming the stopped run" in line for line in said), said
     folders = [o / r["run_dirs"][cases[0].label] for o, r in ((tmp_path / "whole", whole), (out, resumed))]
     runs = [read_result(f) for f in folders]
-    assert runs[1]["provenance"]["resumed"]["step"] == 10 and runs[1]["status"] == "finished"
+    # from the checkpoint the kill found: the first (step 10) unless the run wrote the next one in the meantime
+    step = runs[1]["provenance"]["resumed"]["step"]
+    assert step % 10 == 0 and 10 <= step < 90 and runs[1]["status"] == "finished"
     assert runs[0]["series"] == runs[1]["series"]
     np.testing.assert_equal(_measures(whole["rows"]), _measures(resumed["rows"]))
 
@@ -201,8 +203,9 @@ def test_a_stopped_sweep_stops_its_runs_with_their_checkpoints(tmp_path, grid, k
 
     out = tmp_path / "out"
     rb.write_cache(grid, out / "cache")
+    # 1500 steps, some seconds: the signal, a second after the run starts, must find it running
     argv = [sys.executable, "-m", "comparisons.cli", "compare", "rayleigh-benard", "--quick", "--N", "1250",
-            "--t-end", "60", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", kind,
+            "--t-end", "600", "--grid", str(grid.nx), "--threads", "1", "--quiet", "--executor", kind,
             "--workers", "1", "--overwrite", "--out", str(out)]
     env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
     proc = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
