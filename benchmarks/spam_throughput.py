@@ -180,9 +180,11 @@ def _threads(wanted) -> list[int]:
 
 C_LABEL = "C reference (same passes)"
 WALK_LABEL = "C tuned cell walk"
+#: the pressure-only case with the particles stored in a seeded random order
+SHUFFLED_LABEL, SHUFFLE_SEED = "spam pressure, particles in random order", 12
 #: pair passes per right-hand side: density and forces, plus the gradient pass with conduction
-PAIR_PASSES = {"spam pressure": 2, "spam pressure, skin 0": 2, "spam pressure + heat conduction": 3, C_LABEL: 2,
-               WALK_LABEL: 2}
+PAIR_PASSES = {"spam pressure": 2, SHUFFLED_LABEL: 2, "spam pressure, skin 0": 2, "spam pressure + heat conduction": 3,
+               C_LABEL: 2, WALK_LABEL: 2}
 
 
 #: a pause after each change of thread count: OpenMP's idle workers spin-wait for some milliseconds after a
@@ -205,13 +207,17 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
     box = (model.boundaries.lower, model.boundaries.length, model.h, model.norm)
     c_ref, walk = spam_pairs.load(n, *box), spam_pairs.load_cellwalk(n, *box)
     x, dy = rates.positions(y, 0.0), np.empty_like(y)
+    # the same lattice stored in a random order: a flow that has mixed its particles, with no re-sort; the most that
+    # sorting the particles by cell at each rebuild could win back
+    shuffled = y[np.random.default_rng(SHUFFLE_SEED).permutation(n)]
+    _, _, rates_shuffled = initial_state(scene(n_side))
 
-    def ours(r):
-        return {"rhs": lambda: r(y, 0.0), "build": lambda: r.cells.build(r.positions(y, 0.0), n),
-                "rk4_step": lambda: r.post_step(rk4(r, y, 0.0, DT), DT)}
+    def ours(r, state=y):
+        return {"rhs": lambda: r(state, 0.0), "build": lambda: r.cells.build(r.positions(state, 0.0), n),
+                "rk4_step": lambda: r.post_step(rk4(r, state, 0.0, DT), DT)}
 
-    cases = {"spam pressure": ours(rates), "spam pressure, skin 0": ours(rates_0),
-             "spam pressure + heat conduction": ours(rates_hc),
+    cases = {"spam pressure": ours(rates), SHUFFLED_LABEL: ours(rates_shuffled, shuffled),
+             "spam pressure, skin 0": ours(rates_0), "spam pressure + heat conduction": ours(rates_hc),
              C_LABEL: {"rhs": lambda: c_ref.rhs(y, model.mass, dy), "build": lambda: c_ref.neighbours(x)},
              WALK_LABEL: {"rhs": lambda: walk.rhs(y, model.mass, dy)}}
     best = {}
