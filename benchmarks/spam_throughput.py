@@ -192,11 +192,50 @@ PAIR_PASSES = {"spam pressure": 2, SHUFFLED_LABEL: 2, "spam pressure, skin 0": 2
 SETTLE_S = 0.2
 
 
+def _round_robin(cases: dict, threads: list[int], repeats: int, steps: int, set_threads=()) -> dict:
+    """Best wall and CPU seconds of each (case, thread count, quantity), the cases timed round-robin (each repeat
+    runs every case once), so that a change of machine load during the run hits every case alike; repeat 0 warms
+    up (compile or cache load, neighbour table sizes). `set_threads`: more thread-count setters than numba's."""
+    best = {}
+    for repeat in range(repeats + 1):
+        for t in threads:
+            numba.set_num_threads(t)
+            for setter in set_threads:
+                setter(t)
+            time.sleep(SETTLE_S)
+            for label, timed in cases.items():
+                for quantity, fn in timed.items():
+                    calls = steps if quantity == "rk4_step" else 1
+                    start, cpu = time.perf_counter(), time.process_time()
+                    for _ in range(calls):
+                        fn()
+                    seconds = (time.perf_counter() - start) / calls
+                    if repeat:
+                        for key, value in ((f"{label}|{t}|{quantity}", seconds),
+                                           (f"{label}|{t}|{quantity}|cpu", (time.process_time() - cpu) / calls)):
+                            best[key] = min(best.get(key, float("inf")), value)
+    return best
+
+
+def c_timings(n_side: int, threads: list[int], repeats: int) -> dict:
+    """`_round_robin` of the two C loops on the benchmark lattice. Run in a process of its own (`_measure`): the C
+    loops share numba's OpenMP runtime (one libgomp), and ours are not timed beside a pool they have used."""
+    from spam.solver import initial_state
+
+    y, model, rates = initial_state(scene(n_side))
+    n = len(y)
+    box = (model.boundaries.lower, model.boundaries.length, model.h, model.norm)
+    c_ref, walk = spam_pairs.load(n, *box), spam_pairs.load_cellwalk(n, *box)
+    x, dy = rates.positions(y, 0.0), np.empty_like(y)
+    cases = {C_LABEL: {"rhs": lambda: c_ref.rhs(y, model.mass, dy), "build": lambda: c_ref.neighbours(x)},
+             WALK_LABEL: {"rhs": lambda: walk.rhs(y, model.mass, dy)}}
+    return _round_robin(cases, threads, repeats, 1, (c_ref.set_threads, walk.set_threads))
+
+
 def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[dict]:
     """Rows for one lattice: ours without and with heat conduction, and the C reference, per thread count.
 
-    The cases are timed round-robin (each repeat runs every case once) and the best of the repeats is kept, so that
-    a change of machine load during the run hits every case alike."""
+    Ours are timed round-robin in this process, then the C loops round-robin in a fresh one (`c_timings`)."""
     from spam.integrators import rk4
     from spam.solver import initial_state
 
@@ -204,9 +243,6 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
     _, _, rates_hc = initial_state(scene(n_side, conduction=True))  # the same lattice: the same state y
     _, _, rates_0 = initial_state(scene(n_side).replace({"resolution.skin": 0.0}))
     n = len(y)
-    box = (model.boundaries.lower, model.boundaries.length, model.h, model.norm)
-    c_ref, walk = spam_pairs.load(n, *box), spam_pairs.load_cellwalk(n, *box)
-    x, dy = rates.positions(y, 0.0), np.empty_like(y)
     # the same lattice stored in a random order: a flow that has mixed its particles, with no re-sort; the most that
     # sorting the particles by cell at each rebuild could win back
     shuffled = y[np.random.default_rng(SHUFFLE_SEED).permutation(n)]
@@ -217,27 +253,12 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
                 "rk4_step": lambda: r.post_step(rk4(r, state, 0.0, DT), DT)}
 
     cases = {"spam pressure": ours(rates), SHUFFLED_LABEL: ours(rates_shuffled, shuffled),
-             "spam pressure, skin 0": ours(rates_0), "spam pressure + heat conduction": ours(rates_hc),
-             C_LABEL: {"rhs": lambda: c_ref.rhs(y, model.mass, dy), "build": lambda: c_ref.neighbours(x)},
-             WALK_LABEL: {"rhs": lambda: walk.rhs(y, model.mass, dy)}}
-    best = {}
-    for repeat in range(repeats + 1):  # repeat 0 warms up: compile or cache load, neighbour table sizes
-        for t in threads:
-            numba.set_num_threads(t)
-            c_ref.set_threads(t)
-            walk.set_threads(t)
-            time.sleep(SETTLE_S)
-            for label, timed in cases.items():
-                for quantity, fn in timed.items():
-                    calls = steps if quantity == "rk4_step" else 1
-                    start, cpu = time.perf_counter(), time.process_time()
-                    for _ in range(calls):
-                        fn()
-                    seconds = (time.perf_counter() - start) / calls
-                    if repeat:
-                        for key, value in (((label, t, quantity), seconds),
-                                           ((label, t, quantity, "cpu"), (time.process_time() - cpu) / calls)):
-                            best[key] = min(best.get(key, float("inf")), value)
+             "spam pressure, skin 0": ours(rates_0), "spam pressure + heat conduction": ours(rates_hc)}
+    best = _round_robin(cases, threads, repeats, steps)
+    best.update(_fresh_python(f"import spam_throughput as b\n"
+                              f"print(json.dumps(b.c_timings({n_side}, {threads!r}, {repeats})))"))
+    cases.update({C_LABEL: {"rhs": None, "build": None}, WALK_LABEL: {"rhs": None}})
+    best = {tuple(int(k) if k.isdigit() else k for k in key.split("|")): value for key, value in best.items()}
     neighbours = float(rates.evaluate(y, 0.0)["count"].mean())  # within h (the table also lists the skin's)
     rows = []
     for label, timed in cases.items():
@@ -277,26 +298,19 @@ def _rayleigh_benard(threads: list[int], repeats: int, N: int = 5000) -> list[di
         base = spam_scene(N, 3.0, "dynamic", remedy=remedy)
         y, model, rates = initial_state(base if skin is None else base.replace({"resolution.skin": skin}))
         cases[label] = (y, rates)
-    best = {}
-    for repeat in range(repeats + 1):
-        for t in threads:
-            numba.set_num_threads(t)
-            time.sleep(SETTLE_S)
-            for label, (y, rates) in cases.items():
-                start = time.perf_counter()
-                rates.post_step(rk4(rates, y.copy(), 0.0, 0.2), 0.2)
-                if repeat:
-                    best[(label, t)] = min(best.get((label, t), float("inf")), time.perf_counter() - start)
+    steps = {label: {"rk4_step": lambda y=y, rates=rates: rates.post_step(rk4(rates, y.copy(), 0.0, 0.2), 0.2)}
+             for label, (y, rates) in cases.items()}
+    best = _round_robin(steps, threads, repeats, 1)
     rows = []
     for label, (y, rates) in cases.items():
         neighbours = float(rates.evaluate(y, 0.0)["count"].mean())
         n = rates.m.n_mobile
         for t in threads:
-            step = best[(label, t)]
+            step = best[f"{label}|{t}|rk4_step"]
             row = {"benchmark": label, "N": n, "threads": t, "neighbours": round(neighbours, 2),
                    "rhs_ms": step / 4 * 1e3, "rk4_step_ms": step * 1e3, "particle_updates_per_s": 4 * n / step}
             if t == 2 and 1 in threads:
-                row["parallel_efficiency"] = best[(label, 1)] / (2.0 * step)
+                row["parallel_efficiency"] = best[f"{label}|1|rk4_step"] / (2.0 * step)
             rows.append(row)
     return rows
 
