@@ -114,7 +114,7 @@ def _gradients_any_dim(fields, table, geometry, shear_rate, grad_v, grad_T, rho_
 @numba.njit(cache=True, parallel=True)
 def _gradients_2d(fields, table, geometry, shear_rate, grad_v, grad_T, rho_dot, v_average):
     """`gradients` in 2D with scalar sums, which the compiler keeps in registers: the same operations in the same
-    order as `_gradients_any_dim`, so identical to the bit (tests/spam/test_passes_2d.py)."""
+    order as `_gradients_any_dim`, so identical to the bit (tests/benchmarks/test_specialised_passes.py)."""
     x, v, T, mass, rho = fields
     nb, count = table
     kind, norm, h, periodic, length = geometry
@@ -292,8 +292,8 @@ def _stress_forces_2d(fields, table, geometry, shear_rate, acc, e_dot):
     """`forces` for the commonest cases, specialised: 2D, an isotropic stress s = -P/rho^2 or a tensor one
     sigma/rho^2, an optional heat flux q, nothing else. Same operations in the same order as the general loop
     (less its isotropic term, zero beside a tensor), so the results are identical to the bit
-    (tests/spam/test_passes_2d.py); written with scalars so that the compiler keeps the pair vectors and the stress
-    sums in registers."""
+    (tests/benchmarks/test_specialised_passes.py); written with scalars so that the compiler keeps the pair vectors
+    and the stress sums in registers."""
     x, v, mass, rho, s_iso, s_tensor, q, sound = fields
     nb, count = table
     kind, norm, h, periodic, length = geometry

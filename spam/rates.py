@@ -262,11 +262,14 @@ class Rates:
         m, N, D = self.m, ev.N, self.D
         self._stage("pair_terms", ev)
         terms = ev.forces_terms
-        ev.acc = np.zeros((N, D))
-        ev.e_dot = np.zeros(N) if m.evolves_energy else EMPTY1
-        ev.virial = np.zeros((N, D, D)) if ev.with_energies or "virial" in self.needs else EMPTY3
-        # the book's forms, unless every one of their terms is zero (the difference pressure with pair transport)
-        if terms.active or ev.s_tensor.size or ev.q.size or ev.s_iso.any():
+        # the book's forms, unless every one of their terms is zero (the difference pressure with pair transport);
+        # they write every row, so their outputs need zeros only where they are skipped and the pair forms add
+        book_forms = terms.active or ev.s_tensor.size or ev.q.size or ev.s_iso.any()
+        allocate = np.empty if book_forms else np.zeros
+        ev.acc = allocate((N, D))
+        ev.e_dot = allocate(N) if m.evolves_energy else EMPTY1
+        ev.virial = allocate((N, D, D)) if ev.with_energies or "virial" in self.needs else EMPTY3
+        if book_forms:
             passes.forces((ev.X, ev.v_all, ev.mass, ev.rho_all, ev.s_iso, ev.s_tensor, ev.q, ev.sound),
                           (ev.nb, ev.count), ev.geometry, self.shear_rate, terms.packed(ev.ghost_mirror),
                           ev.acc, ev.e_dot, terms.core_energy, terms.mirror_energy, ev.virial)
