@@ -13,6 +13,8 @@ Definitions printed with the table:
   same against the tuned cell walk (benchmarks/c/spam_cellwalk.c: no neighbour table, precomputed periodic shifts,
   cell-ordered copies), whose own row counts the same pairs;
 * "skin 0" rebuilds the neighbour table at every evaluation; the other spam rows use the scene's default skin;
+* "random order" is the same lattice stored in a seeded random order (a flow that has mixed its particles), and
+  "renumbered by cell" the same with `resolution.cell_order` (spam/cell_order.py);
 * rhs CPU ms and tuned C ratio (CPU) = the same from the process's CPU time, one thread only: waiting for a core
   the machine's other jobs hold does not count in it;
 * parallel efficiency = t(1 thread) / (2 t(2 threads));
@@ -180,11 +182,12 @@ def _threads(wanted) -> list[int]:
 
 C_LABEL = "C reference (same passes)"
 WALK_LABEL = "C tuned cell walk"
-#: the pressure-only case with the particles stored in a seeded random order
+#: the pressure-only case with the particles stored in a seeded random order, and the same evaluated in cell order
 SHUFFLED_LABEL, SHUFFLE_SEED = "spam pressure, particles in random order", 12
+CELL_ORDER_LABEL = "spam pressure, random order renumbered by cell (resolution.cell_order)"
 #: pair passes per right-hand side: density and forces, plus the gradient pass with conduction
-PAIR_PASSES = {"spam pressure": 2, SHUFFLED_LABEL: 2, "spam pressure, skin 0": 2, "spam pressure + heat conduction": 3,
-               C_LABEL: 2, WALK_LABEL: 2}
+PAIR_PASSES = {"spam pressure": 2, SHUFFLED_LABEL: 2, CELL_ORDER_LABEL: 2, "spam pressure, skin 0": 2,
+               "spam pressure + heat conduction": 3, C_LABEL: 2, WALK_LABEL: 2}
 
 
 #: a pause after each change of thread count: OpenMP's idle workers spin-wait for some milliseconds after a
@@ -243,16 +246,18 @@ def _measure(n_side: int, threads: list[int], repeats: int, steps: int) -> list[
     _, _, rates_hc = initial_state(scene(n_side, conduction=True))  # the same lattice: the same state y
     _, _, rates_0 = initial_state(scene(n_side).replace({"resolution.skin": 0.0}))
     n = len(y)
-    # the same lattice stored in a random order: a flow that has mixed its particles, with no re-sort; the most that
-    # sorting the particles by cell at each rebuild could win back
+    # the same lattice stored in a random order: a flow that has mixed its particles, with no re-sort; and the same
+    # renumbered by cell at each rebuild (spam/cell_order.py), which wins back what it can of that order's cost
     shuffled = y[np.random.default_rng(SHUFFLE_SEED).permutation(n)]
     _, _, rates_shuffled = initial_state(scene(n_side))
+    _, _, rates_cell_order = initial_state(scene(n_side).replace({"resolution.cell_order": True}))
 
     def ours(r, state=y):
         return {"rhs": lambda: r(state, 0.0), "build": lambda: r.cells.build(r.positions(state, 0.0), n),
                 "rk4_step": lambda: r.post_step(rk4(r, state, 0.0, DT), DT)}
 
     cases = {"spam pressure": ours(rates), SHUFFLED_LABEL: ours(rates_shuffled, shuffled),
+             CELL_ORDER_LABEL: ours(rates_cell_order, shuffled),
              "spam pressure, skin 0": ours(rates_0), "spam pressure + heat conduction": ours(rates_hc)}
     best = _round_robin(cases, threads, repeats, steps)
     best.update(_fresh_python(f"import spam_throughput as b\n"

@@ -32,6 +32,7 @@ class Model:
     effects: tuple = ()  # spam.effects units of the listed effects, in spam.effects:EFFECTS order
     needs: frozenset = frozenset()  # intermediate fields the effects need (spam/effects/base.py)
     skin: float = 0.0  # Verlet skin of the neighbour table, in smoothing lengths (spam/verlet.py)
+    cell_order: bool = False  # evaluate with the particles in cell order (spam/cell_order.py)
     frozen: int = 0  # fixed wall particles, the last `frozen` rows of the state [book 5.10]
     reference_x: np.ndarray | None = None  # initial x of every particle (the windows are fixed in the material)
     extra: dict = field(default_factory=dict)
@@ -103,7 +104,7 @@ def model_from_scene(scene, n_particles: int, frozen: int = 0) -> Model:
     norm = normalisation(kernel, dim, h)
     setup = Setup(scene, kernel, norm, h)
     effects = active_effects(scene, setup)
-    return Model(dim=dim, kernel=kernel, h=h, norm=norm, skin=res.skin, mass=np.full(n_particles, mat.mass),
+    return Model(dim=dim, kernel=kernel, h=h, norm=norm, skin=res.skin, cell_order=res.cell_order, mass=np.full(n_particles, mat.mass),
                  eos_kind=kind, eos_params=params, boundaries=boundaries_from_scene(scene),
                  continuity=res.density == "continuity", normalised=res.density == "normalised",
                  density_weight=setup.term_weight("density"),

@@ -199,6 +199,7 @@ class CellList:
         self.offsets = np.array(list(itertools.product((-1, 0, 1), repeat=self.dim)), dtype=np.int64)
         self.neighbours = np.zeros((0, 8), dtype=np.int32)
         self.count = np.zeros(0, dtype=np.int32)
+        self.points_by_cell = np.zeros(0, dtype=np.int64)  # every point of the last build, stably by cell
         self.builds = 0
 
     def _grid(self, x):
@@ -221,6 +222,7 @@ class CellList:
         lower, cell_size, ncell = self._grid(x)
         cell = _bin(x, lower, cell_size, ncell)
         order, start = _counting_sort(cell, int(np.prod(ncell)))
+        self.points_by_cell = order
         adjacent = _adjacent_cells(ncell, self.offsets, self.periodic)
         if self.neighbours.shape[0] != n_query:
             self.neighbours = np.zeros((n_query, self.neighbours.shape[1]), dtype=np.int32)

@@ -24,6 +24,7 @@ import numpy as np
 
 from spam import eos, passes
 from spam.boundaries import Ghosts, reflect_walls
+from spam.cell_order import PER_PARTICLE, CellOrder
 from spam.effects import STAGES, Evaluation, state_columns
 from spam.effects.base import EMPTY1, EMPTY2, EMPTY3
 from spam.gradient_correction import kernel_moments
@@ -62,6 +63,12 @@ class Rates:
         skin = 0.0 if b.sheared else max(0.0, min(model.skin * model.h, half_box - model.h))
         self.skin = Skin(skin, self.periodic, self.length)
         self.cells = CellList(D, model.h + skin, b.lower - reach, b.upper + reach, self.periodic)
+        # particles renumbered in cell order at each rebuild (spam/cell_order.py): only where the table is reused,
+        # and not by units that keep a per-particle array from one evaluation to the next
+        self.order = CellOrder(model.frozen) if model.cell_order and skin > 0.0 and \
+            all(e.reorderable for e in model.effects) else None
+        self.table = (self.cells.neighbours, self.cells.count)  # the table in the evaluation's numbering
+        self.mass = self.reference_x = None  # the model's masses and reference positions in that numbering
         self.walled = any(k in ("mirror", "fixed") for k in b.kinds) and not b.sheared
         self.ghosts = Ghosts(b, model.h + skin) if b.has_ghosts else None
         self._twin_built = None  # the images' numbering at the last build of the table
@@ -133,6 +140,11 @@ class Rates:
     def evaluate(self, y, t, with_energies=False, summed_density=False):
         """All per-particle fields at state y, time t (dict); the rates are under 'dy'.
         `summed_density` sums the density even when the scene integrates the continuity equation."""
+        fields = self._evaluate(y, t, with_energies, summed_density)
+        return {k: self._caller(v) if k in PER_PARTICLE else v for k, v in fields.items()}
+
+    def _evaluate(self, y, t, with_energies, summed_density):
+        """`evaluate` with the per-particle fields in the evaluation's numbering (spam/cell_order.py)."""
         self.calls["evaluations"] += 1
         with threads_for(y.shape[0]):
             ev = Evaluation(self, y, t, with_energies)
@@ -145,12 +157,16 @@ class Rates:
             self._rates(ev)
             return self._fields(ev)
 
+    def _caller(self, values):
+        """A per-particle array of the evaluation in the caller's numbering (spam/cell_order.py)."""
+        return values if self.order is None or not values.size else self.order.scatter(values)
+
     def skin_checkpoint(self) -> dict:
         """The positions and time of the table's last build, for a checkpoint: a resumed run repeats that build
         (`resume_skin`), so it walks the same table in the same order as the uninterrupted run, bit for bit."""
         if self.skin.reference is None:
             return {}
-        return {"skin_reference": self.skin.reference, "skin_time": np.float64(self.skin.time)}
+        return {"skin_reference": self._caller(self.skin.reference), "skin_time": np.float64(self.skin.time)}
 
     def resume_skin(self, saved: dict):
         if "skin_reference" in saved:
@@ -162,31 +178,49 @@ class Rates:
         X = np.concatenate([x, ghost_x]) if ghost_x is not None else np.ascontiguousarray(x)
         nb, count = self.cells.build(X, N)
         self.skin.built(x, t)
+        m = self.m
+        if self.order is not None:  # into cell order: the table, the images' twins, masses, reference positions
+            nb, count = self.order.renumber(self.cells.points_by_cell, N, X.shape[0], nb, count)
+            if self.skin.reference is not None:
+                self.skin.reference = self.order.gather(self.skin.reference)
+            if self.ghosts is not None:
+                self.ghosts.twin = self.order.inverse[self.ghosts.twin]
+            self.mass = self.order.gather(m.mass)
+            self.reference_x = None if m.reference_x is None else self.order.gather(m.reference_x)
+        self.table = (nb, count)
         self._twin_built = self.ghosts.twin if self.ghosts is not None else None
         self.calls["neighbours"] += 1
         return ghost_x, nb, count
 
     def _neighbours(self, ev):
         """Positions in the box, the images, and the neighbour table (rebuilt when the skin is used up)."""
-        y, N, D, m = ev.y, ev.N, self.D, self.m
-        ev.x = x = self.positions(y, ev.t)
-        ev.v = np.ascontiguousarray(y[:, D:2 * D])
+        y, N, D, m, order = ev.y, ev.N, self.D, self.m, self.order
         if self._resume_build is not None:
             self._build(*self._resume_build, N)
             self._resume_build = None
+        # the evaluation runs in the last build's cell order, if any (spam/cell_order.py); a build, in the caller's
+        numbered = order.gather(y) if order is not None and order.fits(N) else y
+        x = self.positions(numbered, ev.t)
         # a build of the images elsewhere (comparisons sample fields through them) renumbers them: rebuild too
         rebuild = self.skin.stale(x) or (self.ghosts is not None and self.ghosts.count and
                                          self.ghosts.twin is not self._twin_built)
+        ghost_x = None
         if rebuild:
-            ev.ghost_x, nb, count = self._build(x, ev.t, N)
-        else:
-            ev.ghost_x = self.ghosts.move(x) if self.ghosts is not None else None
-            nb, count = self.cells.neighbours, self.cells.count
+            x = x if numbered is y else self.positions(y, ev.t)
+            ghost_x = self._build(x, ev.t, N)[0]
+            if order is not None:
+                numbered, x = order.gather(y), order.gather(x)
+        nb, count = self.table
+        ev.y = y = numbered
+        ev.x = x
+        ev.v = np.ascontiguousarray(y[:, D:2 * D])
+        mass, ev.reference_x = (m.mass, m.reference_x) if order is None else (self.mass, self.reference_x)
         if self.ghosts is not None:
+            ev.ghost_x = ghost_x if rebuild else self.ghosts.move(x)
             ev.X = np.concatenate([x, ev.ghost_x])
             ev.ghost_mirror = self.ghosts.is_mirror
         else:
-            ev.X = np.ascontiguousarray(x)
+            ev.ghost_x, ev.X = None, np.ascontiguousarray(x)
             ev.ghost_mirror = np.zeros(0, dtype=np.bool_)
         if self.skin.skin > 0.0:  # the pairs within h
             if self.within[0].shape != nb.shape:
@@ -194,7 +228,7 @@ class Rates:
             compact(ev.X, nb, count, m.h, self.periodic, self.length, *self.within)
             nb, count = self.within
         ev.nb, ev.count = nb, count
-        ev.mass = self.extend("scalar", m.mass)
+        ev.mass = self.extend("scalar", mass)
         ev.geometry = (m.kernel, m.norm, m.h, self.periodic, self.length)
         # the wall each boundary point stands for, for the walls' energy budget [book 5.10]
         ev.source = m.boundaries.boundary_class(ev.X, N - m.frozen, N) if ev.with_energies and self.walled else None
@@ -311,10 +345,11 @@ class Rates:
             heat, work = np.empty((N, 2 * self.D)), np.empty((N, 2 * self.D))
             passes.boundary_exchange((ev.X, ev.v_all, ev.mass, ev.s_iso, ev.s_tensor, ev.q), (ev.nb, ev.count),
                                      ev.geometry, ev.source, heat, work)
-            out["boundary_heat"], out["boundary_work"] = heat.sum(axis=0), work.sum(axis=0)
+            # summed in the caller's order, as without the cell order (spam/cell_order.py), to the bit
+            out["boundary_heat"], out["boundary_work"] = self._caller(heat).sum(axis=0), self._caller(work).sum(axis=0)
             if ev.pair_heat.size:  # the boundary terms of the pair forms
-                out["boundary_heat"] = out["boundary_heat"] + ev.pair_heat.sum(axis=0)
-                out["boundary_work"] = out["boundary_work"] + ev.pair_work.sum(axis=0)
+                out["boundary_heat"] = out["boundary_heat"] + self._caller(ev.pair_heat).sum(axis=0)
+                out["boundary_work"] = out["boundary_work"] + self._caller(ev.pair_work).sum(axis=0)
             out["reflection_energy"] = self.reflection_energy
         if ev.with_energies:
             out["core_energy"] = ev.forces_terms.core_energy
@@ -349,4 +384,4 @@ class Rates:
         return zeroth, first
 
     def __call__(self, y: np.ndarray, t: float) -> np.ndarray:
-        return self.evaluate(y, t)["dy"]
+        return self._caller(self._evaluate(y, t, False, False)["dy"])

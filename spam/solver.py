@@ -99,6 +99,10 @@ SCHEMA = {
         "h": Key(float, doc="support radius of the weight function", check=positive),
         "skin": Key(float, 0.1, "Verlet skin of the neighbour table and images, in units of h (0: rebuilt at every "
                                 "evaluation; 0.1 measured fastest)", check=non_negative),
+        "cell_order": Key(bool, False, "renumber the particles in the order of the neighbour table's cells at each "
+                                       "rebuild, for memory locality (spam/cell_order.py): the same results to the "
+                                       "bit, faster where a flow has mixed its particles at N >= 1e5 (README, "
+                                       "\"Speed\"); only where the skin is > 0"),
         "density": Key(str, "summation", "density by summation [book 3.6], the same normalised by the summed volumes "
                                          "(Shepard; spam/passes.py:density), or by the continuity equation",
                        choices=("summation", "normalised", "continuity")),

@@ -51,6 +51,9 @@ class Effect:
     #: names of the state columns this unit integrates (a global variable repeats the same value in every row)
     columns: tuple = ()
     col: int = -1
+    #: False for a unit that keeps a per-particle array from one evaluation to the next in the evaluation's
+    #: numbering, which the cell order would scramble (spam/cell_order.py)
+    reorderable: bool = True
 
     def __init__(self, params, setup):
         """`params`: the scene's table of this effect; `setup`: a `Setup` with the scene and the kernel."""

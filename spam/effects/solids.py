@@ -104,6 +104,7 @@ class TensileFailure(Effect):
     (and continuity density) is reset [book 9.13]."""
 
     name = "tensile_failure"
+    reorderable = False  # rates.failed, set in an evaluation, is read by the next step's yield rule
     schema = {
         "stress": Key(float, doc="tensile strength sigma_tensile", check=positive),
         "plastic_strain": Key(float, 0.0, "also fail where the equivalent plastic strain exceeds this (0: never; "
