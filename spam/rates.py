@@ -77,6 +77,9 @@ class Rates:
         self.shear_rate = b.shear_rate if b.sheared else 0.0
         self.reflecting_axes = np.array([a for a in range(D) if b.kinds[a] == "reflecting"], dtype=np.int64)
         self.needs = set(model.needs) | ({"div_v"} if model.continuity else set())
+        # the law of the concentration gradient the gradient pass computes for the unit that needs it (shifting)
+        self.concentration_law = next((e.concentration_law for e in model.effects if "concentration" in e.needs),
+                                      passes.NO_LAW)
         # each stage's methods of the listed effects, in spam.effects:EFFECTS order
         self.stages = {stage: [getattr(e, stage) for e in model.effects if hasattr(e, stage)] for stage in STAGES}
         self.after_step = [e.after_step for e in model.effects if hasattr(e, "after_step")]
@@ -272,9 +275,13 @@ class Rates:
         ev.grad_T = self.field("grad_T", (N, D)) if "grad_T" in needs else EMPTY2
         ev.rho_dot = self.field("rho_dot", N) if "div_v" in needs else EMPTY1
         ev.v_avg = self.field("v_average", (N, D)) if "v_average" in needs else EMPTY2
-        if ev.grad_v.size or ev.grad_T.size or ev.rho_dot.size or ev.v_avg.size:
+        ev.first_moments = self.field("first_moments", (N, D, D)) if "first_moments" in needs else EMPTY3
+        ev.grad_C = self.field("concentration_gradient", (N, D)) if "concentration" in needs else EMPTY2
+        if ev.grad_v.size or ev.grad_T.size or ev.rho_dot.size or ev.v_avg.size or ev.first_moments.size or \
+                ev.grad_C.size:
             passes.gradients((ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all), (ev.nb, ev.count), ev.geometry,
-                             self.shear_rate, ev.grad_v, ev.grad_T, ev.rho_dot, ev.v_avg)
+                             self.shear_rate, self.concentration_law, ev.grad_v, ev.grad_T, ev.rho_dot, ev.v_avg,
+                             ev.first_moments, ev.grad_C)
             self.calls["gradients"] += 1
 
     def _constitutive(self, ev):

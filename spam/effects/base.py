@@ -46,7 +46,9 @@ class Effect:
     name: str = ""
     schema: dict = {}
     #: intermediate fields computed before the stages: "grad_v", "grad_T", "temperature", "v_average", "div_v",
-    #: and "virial" (the pair virial of every evaluation, not only of the observations)
+    #: "first_moments" (the kernel moments M_i), "concentration" (the shifting's concentration gradient, with the
+    #: unit's `concentration_law`), all in the gradient pass (spam/passes.py:gradients), and "virial" (the pair
+    #: virial of every evaluation, not only of the observations)
     needs: frozenset = frozenset()
     #: names of the state columns this unit integrates (a global variable repeats the same value in every row)
     columns: tuple = ()

@@ -30,9 +30,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from spam.kernels import kernel, weight_power
+from spam.kernels import kernel
 from spam.neighbours import pair_vector, separation
-from spam.passes import CHUNK
+from spam.passes import CHUNK, _concentration_weight
 from spam.core.scene.schema import Key, SceneError, non_negative, positive
 from spam.effects.base import Effect
 
@@ -76,7 +76,7 @@ def _pair_weight(i, j, mass, rho, field, law, w, dw_r):
     if squared:
         f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
     if clump != 0.0:
-        f *= 1.0 + clump * weight_power(w / w_dp, power)
+        f *= _concentration_weight(w, clump, power, w_dp)
     return f
 
 
@@ -139,6 +139,10 @@ class ParticleShifting(Effect):
         gas = setup.scene.material.eos == "ideal_gas"
         self.needs = frozenset() if not self.correct else \
             frozenset({"grad_v", "grad_T", "temperature"}) if gas else frozenset({"grad_v"})
+        # on the scene's own weight the gradient pass sums grad C on its pairs (spam/passes.py:gradients)
+        if not self.transport and self.weight == (setup.kernel, setup.norm):
+            self.needs |= {"concentration"}
+            self.concentration_law = (self.clump, self.power, self.w_dp)
 
     @classmethod
     def check(cls, scene):
@@ -161,10 +165,12 @@ class ParticleShifting(Effect):
     def velocity(self, ev):
         """dv_i = -beta h c_i grad C_i for the moving particles, or -p_b dt grad C_i (tvf)."""
         N = ev.N
-        grad_C = np.empty((N, ev.D))
-        _, _, h, periodic, length = ev.geometry
-        concentration_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, h, periodic, length),
-                               (self.clump, self.power, self.w_dp, self.transport), NO_FIELD, grad_C)
+        grad_C = ev.grad_C
+        if not grad_C.size:  # an own weight or the tvf law: a pass of its own
+            grad_C = np.empty((N, ev.D))
+            _, _, h, periodic, length = ev.geometry
+            concentration_gradient(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), (*self.weight, h, periodic, length),
+                                   (self.clump, self.power, self.w_dp, self.transport), NO_FIELD, grad_C)
         if self.transport:
             return -self.p_b_dt * grad_C
         return -(self.beta * self.h * ev.sound[:N])[:, None] * grad_C

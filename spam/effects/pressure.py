@@ -12,7 +12,7 @@ import numpy as np
 
 from spam.core.scene.schema import Key, SceneError
 from spam.effects.base import Effect
-from spam.gradient_correction import correction_matrices, kernel_moments
+from spam.gradient_correction import correction_matrices
 
 
 class Pressure(Effect):
@@ -48,6 +48,7 @@ class Pressure(Effect):
         self.hydrostatic_images = params.images == "hydrostatic"
         self.corrected = params.correction == "kernel"
         self.conservative = params.energy == "conservative"
+        self.needs = frozenset({"first_moments"}) if self.corrected and self.difference else frozenset()
 
     @classmethod
     def check(cls, scene):
@@ -79,8 +80,7 @@ class Pressure(Effect):
         form.P, form.conservative = ev.P_pair, self.conservative
         if self.corrected:  # L_i = M_i^-1, first-order consistent pair gradients
             rates, N, D = ev.rates, ev.N, ev.D
-            first, correction = rates.field("first_moments", (N, D, D)), rates.field("correction", (N, D, D))
-            kernel_moments(ev.X, ev.mass, ev.rho_all, (ev.nb, ev.count), ev.geometry, np.zeros((0, 0)), first)
-            correction_matrices(first, correction)
+            correction = rates.field("correction", (N, D, D))
+            correction_matrices(ev.first_moments, correction)  # M_i from the gradient pass
             rates.calls["gradient_correction"] += 1
             form.correction = correction

@@ -59,6 +59,20 @@ def test_2d_force_loop_equals_general_loop(kernel, heat, shear_rate, stress):
     assert np.array_equal(e_dot_fast, e_dot_general)
 
 
+SUN_LAW = (0.2, 4.0, 0.1)  # the clumping term of delta+-SPH's shift, with a w(dp) that makes it count
+
+
+def _gradient_pass(gradient_pass, fields, table, geometry, shear_rate, every, law=SUN_LAW):
+    """The gradient pass's outputs (grad v, grad T, rho_dot, <v>, first moments, grad C): every one, or grad T
+    alone."""
+    n = len(fields[0])
+    out = (np.empty((n, 2, 2)) if every else np.zeros((0, 0, 0)), np.empty((n, 2)),
+           np.empty(n) if every else np.zeros(0), np.empty((n, 2)) if every else np.zeros((0, 0)),
+           np.empty((n, 2, 2)) if every else np.zeros((0, 0, 0)), np.empty((n, 2)) if every else np.zeros((0, 0)))
+    gradient_pass(fields, table, geometry, shear_rate, law, *out)
+    return out
+
+
 @pytest.mark.parametrize("kernel", ["lucy", "wendland_c4"])
 @pytest.mark.parametrize("shear_rate", [0.0, 0.05])
 @pytest.mark.parametrize("outputs", ["all", "grad_T only"])
@@ -66,18 +80,29 @@ def test_2d_gradient_pass_equals_general_pass(kernel, shear_rate, outputs):
     rng, x, mass, rho, table, geometry = _setup(kernel)
     n = len(x)
     fields = (x, rng.normal(0.0, 0.5, (n, 2)), rng.uniform(0.5, 1.5, n), mass, rho)
-    every = outputs == "all"
-
-    def run(gradient_pass):
-        out = (np.empty((n, 2, 2)) if every else np.zeros((0, 0, 0)), np.empty((n, 2)),
-               np.empty(n) if every else np.zeros(0), np.empty((n, 2)) if every else np.zeros((0, 0)))
-        gradient_pass(fields, table, geometry, shear_rate, *out)
-        return out
-
-    fast, general = run(passes.gradients), run(passes._gradients_any_dim)
+    fast = _gradient_pass(passes.gradients, fields, table, geometry, shear_rate, outputs == "all")
+    general = _gradient_pass(passes._gradients_any_dim, fields, table, geometry, shear_rate, outputs == "all")
     assert np.abs(fast[1]).max() > 1e-3
     for a, b in zip(fast, general):
         assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("kernel", ["lucy", "wendland_c4"])
+@pytest.mark.parametrize("law", [SUN_LAW, (0.0, 4.0, 1.0)])
+@pytest.mark.parametrize("gradient_pass", ["2d", "general"])
+def test_the_gradient_pass_gives_the_moments_and_the_concentration_of_their_own_passes(kernel, law, gradient_pass):
+    """The remedies' sums the gradient pass makes on its pairs (the gradient correction's first moments, the
+    shifting's concentration gradient with and without the clumping term) equal their own passes' to the bit."""
+    rng, x, mass, rho, table, geometry = _setup(kernel)
+    n = len(x)
+    fields = (x, rng.normal(0.0, 0.5, (n, 2)), rng.uniform(0.5, 1.5, n), mass, rho)
+    run = passes.gradients if gradient_pass == "2d" else passes._gradients_any_dim
+    first, grad_C = _gradient_pass(run, fields, table, geometry, 0.0, True, law)[4:]
+    own_first, own_C = np.empty((n, 2, 2)), np.empty((n, 2))
+    kernel_moments(x, mass, rho, table, geometry, np.zeros((0, 0)), own_first)
+    concentration_gradient(x, mass, rho, table, geometry, (*law, False), np.zeros(0), own_C)
+    assert np.abs(first - np.eye(2)).max() > 1e-3 and np.abs(grad_C).max() > 1e-4
+    assert np.array_equal(first, own_first) and np.array_equal(grad_C, own_C)
 
 
 @pytest.mark.parametrize("pressure", ["off", "difference", "corrected", "conservative"])
