@@ -1,7 +1,8 @@
 """Shared test helpers: reference numbers from data/reference, scene loading with overrides, killing a run at its
-first checkpoint, a book figure's module fixtures."""
+first checkpoint, a book figure's module fixtures; Python's own Ctrl-C handler for the whole session."""
 
 import json
+import signal
 import time
 from pathlib import Path
 
@@ -9,6 +10,15 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "data" / "scenes"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def python_interrupts():
+    """The tests that send themselves SIGINT expect Python's KeyboardInterrupt, whatever disposition the session
+    inherited: a shell's background job starts with SIGINT ignored, and an ignored interrupt is rightly dropped."""
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, inherited)
 
 
 @pytest.fixture(scope="session")
