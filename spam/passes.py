@@ -48,47 +48,82 @@ def density(x, mass, volume, nb, count, geometry, rho):
         rho[i] = s / shepard
 
 
-#: `gradients`' law argument when it computes no concentration gradient
+#: the concentration law (clump, power, w_dp) of `gradients` when it computes no concentration gradient
 NO_LAW = (0.0, 4.0, 1.0)
 
 
 @numba.njit(cache=True)
-def gradients(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_dot, v_average, first, grad_C):
+def gradients(fields, table, geometry, terms, grad_v, grad_T, rho_dot, v_average, first, grad_C):
     """Difference-form gradients and rates [book 3.12, 3.7, 8.4], fields = (x, v, T, mass, rho):
 
     (d v_b/d x_a)_i = sum_j (m_ij/rho_ij) (v_j - v_i)_b (grad_i w_ij)_a,   likewise grad T,
     rho_dot_i = sum_j m_j (v_i - v_j) . grad_i w_ij,   <v>_i = v_i + sum_j (m_ij/rho_ij) (v_j - v_i) w_ij,
-    with rho_ij = (rho_i + rho_j)/2, m_ij = (m_i + m_j)/2. A sheared box adds the stream velocity difference.
-    On the same pairs, for the remedies beyond the book: the first kernel moments M_i of the gradient correction
-    (`first`, as spam/gradient_correction.py:kernel_moments) and the shifting's concentration gradient with
-    law = (clump, power, w_dp) (`grad_C`, as spam/effects/particle_shifting.py:concentration_gradient), to the
-    bit what their own passes give (tests/benchmarks/test_specialised_passes.py). Outputs with zero length are
-    skipped; 2D runs the scalar form `_gradients_2d`.
+    with rho_ij = (rho_i + rho_j)/2, m_ij = (m_i + m_j)/2; terms = (shear_rate, law): a sheared box adds the
+    stream velocity difference. On the same pairs, for the remedies beyond the book: the first kernel moments M_i
+    of the gradient correction (`first`, as spam/gradient_correction.py:kernel_moments) and the shifting's
+    concentration gradient with law = (clump, power, w_dp) (`grad_C`, as
+    spam/effects/particle_shifting.py:concentration_gradient), to the bit what their own passes give
+    (tests/benchmarks/test_specialised_passes.py). Outputs with zero length are skipped; 2D runs the scalar form
+    `_gradients_2d`.
     """
     if fields[0].shape[1] == 2:
-        _gradients_2d(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_dot, v_average, first, grad_C)
+        _gradients_2d(fields, table, geometry, terms, grad_v, grad_T, rho_dot, v_average, first, grad_C)
     else:
-        _gradients_any_dim(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_dot, v_average, first,
-                           grad_C)
+        _gradients_any_dim(fields, table, geometry, terms, grad_v, grad_T, rho_dot, v_average, first, grad_C)
 
 
 @numba.njit(cache=True, inline="always")
-def _concentration_weight(w, clump, power, w_dp):
-    """The anti-clumping factor 1 + R (w / w(dp))^n of the shifting's concentration gradient (R = 0: none)."""
+def _concentration_weight(w, law):
+    """The anti-clumping factor 1 + R (w / w(dp))^n of the shifting's concentration gradient, law = (R, n, w(dp))."""
+    clump, power, w_dp = law
     return 1.0 + clump * weight_power(w / w_dp, power)
 
 
+@numba.njit(cache=True, inline="always")
+def _remedy_sums(i, v_dw, dx, r2, w, law, first, grad_C):
+    """Add the pair's terms of the first moments and of the concentration gradient (`gradients`), where asked
+    for; v_dw = V_j w'_ij / r_ij, so that V_j grad_i w_ij = v_dw (x_i - x_j)."""
+    dim = dx.size
+    if first.size and r2 != 0.0:
+        for a in range(dim):
+            for b in range(dim):
+                first[i, a, b] -= v_dw * dx[a] * dx[b]
+    if grad_C.size:
+        c = v_dw
+        if law[0] != 0.0:
+            c *= _concentration_weight(w, law)
+        for a in range(dim):
+            grad_C[i, a] += c * dx[a]
+
+
+@numba.njit(cache=True, inline="always")
+def _remedy_sums_2d(sums, v_dw, d_x, d_y, r2, w, law, do_M, do_C):
+    """`_remedy_sums` in 2D on the scalar sums (m_xx, m_xy, m_yx, m_yy, c_x, c_y): the same operations."""
+    m_xx, m_xy, m_yx, m_yy, c_x, c_y = sums
+    if do_M and r2 != 0.0:
+        m_xx -= v_dw * d_x * d_x
+        m_xy -= v_dw * d_x * d_y
+        m_yx -= v_dw * d_y * d_x
+        m_yy -= v_dw * d_y * d_y
+    if do_C:
+        c = v_dw
+        if law[0] != 0.0:
+            c *= _concentration_weight(w, law)
+        c_x += c * d_x
+        c_y += c * d_y
+    return m_xx, m_xy, m_yx, m_yy, c_x, c_y
+
+
 @numba.njit(cache=True, parallel=True)
-def _gradients_any_dim(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_dot, v_average, first, grad_C):
+def _gradients_any_dim(fields, table, geometry, terms, grad_v, grad_T, rho_dot, v_average, first, grad_C):
     """`gradients` in any dimension, with scratch vectors per chunk of particles."""
     x, v, T, mass, rho = fields
     nb, count = table
     kind, norm, h, periodic, length = geometry
-    clump, power, w_dp = law
+    shear_rate, law = terms
     n, dim = count.size, x.shape[1]
     do_v, do_T, do_rho, do_avg = grad_v.size > 0, grad_T.size > 0, rho_dot.size > 0, v_average.size > 0
-    do_M, do_C = first.size > 0, grad_C.size > 0
-    need_dv = do_v or do_rho or do_avg
+    need_dv, remedies = do_v or do_rho or do_avg, first.size > 0 or grad_C.size > 0
     for chunk in numba.prange((n + CHUNK - 1) // CHUNK):
         dx = np.empty(dim)
         dv = np.empty(dim)
@@ -97,29 +132,19 @@ def _gradients_any_dim(fields, table, geometry, shear_rate, law, grad_v, grad_T,
                 grad_v[i, :, :] = 0.0
             if do_T:
                 grad_T[i, :] = 0.0
+            if first.size:
+                first[i, :, :] = 0.0
+            if grad_C.size:
+                grad_C[i, :] = 0.0
             if do_avg:
                 v_average[i, :] = v[i, :]
-            if do_M:
-                first[i, :, :] = 0.0
-            if do_C:
-                grad_C[i, :] = 0.0
             rdot = 0.0
             for k in range(count[i]):
                 j = nb[i, k]
                 r2 = pair_vector(x, i, j, dim, periodic, length, dx)
                 w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
-                if do_M or do_C:
-                    v_dw = mass[j] / rho[j] * dw_r  # V_j grad_i w_ij = v_dw (x_i - x_j)
-                    if do_M and r2 != 0.0:
-                        for a in range(dim):
-                            for b in range(dim):
-                                first[i, a, b] -= v_dw * dx[a] * dx[b]
-                    if do_C:
-                        c = v_dw
-                        if clump != 0.0:
-                            c *= _concentration_weight(w, clump, power, w_dp)
-                        for a in range(dim):
-                            grad_C[i, a] += c * dx[a]
+                if remedies:
+                    _remedy_sums(i, mass[j] / rho[j] * dw_r, dx, r2, w, law, first, grad_C)
                 if need_dv:
                     for a in range(dim):
                         dv[a] = v[j, a] - v[i, a]
@@ -145,13 +170,13 @@ def _gradients_any_dim(fields, table, geometry, shear_rate, law, grad_v, grad_T,
 
 
 @numba.njit(cache=True, parallel=True)
-def _gradients_2d(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_dot, v_average, first, grad_C):
+def _gradients_2d(fields, table, geometry, terms, grad_v, grad_T, rho_dot, v_average, first, grad_C):
     """`gradients` in 2D with scalar sums, which the compiler keeps in registers: the same operations in the same
     order as `_gradients_any_dim`, so identical to the bit (tests/benchmarks/test_specialised_passes.py)."""
     x, v, T, mass, rho = fields
     nb, count = table
     kind, norm, h, periodic, length = geometry
-    clump, power, w_dp = law
+    shear_rate, law = terms
     do_v, do_T, do_rho, do_avg = grad_v.size > 0, grad_T.size > 0, rho_dot.size > 0, v_average.size > 0
     do_M, do_C = first.size > 0, grad_C.size > 0
     for i in numba.prange(count.size):
@@ -159,7 +184,7 @@ def _gradients_2d(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_
         t_x, t_y = 0.0, 0.0
         rdot = 0.0
         avg_x, avg_y = v[i, 0], v[i, 1]
-        m_xx, m_xy, m_yx, m_yy, c_x, c_y = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the remedies' (m_xx, m_xy, m_yx, m_yy, c_x, c_y)
         for k in range(count[i]):
             j = nb[i, k]
             d_x = separation(x, i, j, 0, periodic, length)
@@ -167,18 +192,7 @@ def _gradients_2d(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_
             r2 = 0.0 + d_x * d_x + d_y * d_y
             w, dw_r, _ = kernel(kind, norm, h, np.sqrt(r2))
             if do_M or do_C:
-                v_dw = mass[j] / rho[j] * dw_r
-                if do_M and r2 != 0.0:
-                    m_xx -= v_dw * d_x * d_x
-                    m_xy -= v_dw * d_x * d_y
-                    m_yx -= v_dw * d_y * d_x
-                    m_yy -= v_dw * d_y * d_y
-                if do_C:
-                    c = v_dw
-                    if clump != 0.0:
-                        c *= _concentration_weight(w, clump, power, w_dp)
-                    c_x += c * d_x
-                    c_y += c * d_y
+                sums = _remedy_sums_2d(sums, mass[j] / rho[j] * dw_r, d_x, d_y, r2, w, law, do_M, do_C)
             dv_x = v[j, 0] - v[i, 0] - shear_rate * d_y
             dv_y = v[j, 1] - v[i, 1]
             f = 0.5 * (mass[i] + mass[j]) / (0.5 * (rho[i] + rho[j]))
@@ -206,9 +220,9 @@ def _gradients_2d(fields, table, geometry, shear_rate, law, grad_v, grad_T, rho_
         if do_avg:
             v_average[i, 0], v_average[i, 1] = avg_x, avg_y
         if do_M:
-            first[i, 0, 0], first[i, 0, 1], first[i, 1, 0], first[i, 1, 1] = m_xx, m_xy, m_yx, m_yy
+            first[i, 0, 0], first[i, 0, 1], first[i, 1, 0], first[i, 1, 1] = sums[0], sums[1], sums[2], sums[3]
         if do_C:
-            grad_C[i, 0], grad_C[i, 1] = c_x, c_y
+            grad_C[i, 0], grad_C[i, 1] = sums[4], sums[5]
 
 
 @numba.njit(cache=True, inline="always")

@@ -280,7 +280,7 @@ class Rates:
         if ev.grad_v.size or ev.grad_T.size or ev.rho_dot.size or ev.v_avg.size or ev.first_moments.size or \
                 ev.grad_C.size:
             passes.gradients((ev.X, ev.v_all, ev.T_all, ev.mass, ev.rho_all), (ev.nb, ev.count), ev.geometry,
-                             self.shear_rate, self.concentration_law, ev.grad_v, ev.grad_T, ev.rho_dot, ev.v_avg,
+                             (self.shear_rate, self.concentration_law), ev.grad_v, ev.grad_T, ev.rho_dot, ev.v_avg,
                              ev.first_moments, ev.grad_C)
             self.calls["gradients"] += 1
 

@@ -76,7 +76,7 @@ def _pair_weight(i, j, mass, rho, field, law, w, dw_r):
     if squared:
         f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
     if clump != 0.0:
-        f *= _concentration_weight(w, clump, power, w_dp)
+        f *= _concentration_weight(w, (clump, power, w_dp))
     return f
 
 

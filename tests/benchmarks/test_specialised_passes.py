@@ -69,7 +69,7 @@ def _gradient_pass(gradient_pass, fields, table, geometry, shear_rate, every, la
     out = (np.empty((n, 2, 2)) if every else np.zeros((0, 0, 0)), np.empty((n, 2)),
            np.empty(n) if every else np.zeros(0), np.empty((n, 2)) if every else np.zeros((0, 0)),
            np.empty((n, 2, 2)) if every else np.zeros((0, 0, 0)), np.empty((n, 2)) if every else np.zeros((0, 0)))
-    gradient_pass(fields, table, geometry, shear_rate, law, *out)
+    gradient_pass(fields, table, geometry, (shear_rate, law), *out)
     return out
 
 

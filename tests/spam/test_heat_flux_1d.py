@@ -25,7 +25,7 @@ def test_flux_of_a_linear_temperature(book, h):
     nb, count = cells.build(x, n)
     grad_T = np.zeros((n, 1))
     gradients((x, np.zeros((n, 1)), T, np.ones(n), rho), (nb, count), (k.kind, k.norm, k.h, np.array([False]),
-              np.ones(1)), 0.0, NO_LAW, np.zeros((0, 0, 0)), grad_T, np.zeros(0), np.zeros((0, 0)),
+              np.ones(1)), (0.0, NO_LAW), np.zeros((0, 0, 0)), grad_T, np.zeros(0), np.zeros((0, 0)),
               np.zeros((0, 0, 0)), np.zeros((0, 0)))
     Q = -grad_T[h + 1:n - h - 1, 0]  # kappa = 1
     assert np.allclose(Q, num / den, rtol=0, atol=1e-14)
