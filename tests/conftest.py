@@ -31,6 +31,28 @@ def scene_path(name: str) -> Path:
     return SCENES / name
 
 
+def interrupted_and_resumed(scene, out: Path, monkeypatch, at_call: int):
+    """The SPAM run of `scene` into `out`, interrupted (KeyboardInterrupt) at the integrator's `at_call`-th call,
+    then resumed from its checkpoint there: the resumed run's result."""
+    from spam import solver
+    from spam.integrators import INTEGRATORS
+
+    name = scene.time.integrator
+    step, calls = INTEGRATORS[name], {"n": 0}
+
+    def stopping(rates, y, t, dt):
+        calls["n"] += 1
+        if calls["n"] == at_call:
+            raise KeyboardInterrupt
+        return step(rates, y, t, dt)
+
+    monkeypatch.setitem(INTEGRATORS, name, stopping)
+    with pytest.raises(KeyboardInterrupt):
+        solver.run(scene, out_dir=out, progress=False)
+    monkeypatch.setitem(INTEGRATORS, name, step)
+    return solver.run(scene, out_dir=out, progress=False, resume=True)
+
+
 def kill_at_first_checkpoint(proc, folder: Path, pattern: str, seconds: float = 300.0):
     """SIGKILL the process `proc` as soon as a file matching `pattern` (a glob below `folder`, its checkpoint)
     appears; fails if it ends first or nothing appears within `seconds`."""

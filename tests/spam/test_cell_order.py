@@ -11,6 +11,7 @@ from spam import solver
 from spam.integrators import INTEGRATORS
 from spam.neighbours import _bin
 from spam.solver import initial_state
+from tests.conftest import interrupted_and_resumed
 from tests.spam.scenes import fluid
 
 
@@ -67,19 +68,7 @@ def test_a_resumed_run_with_the_cell_order_continues_bit_for_bit(tmp_path, monke
     scene = rb.spam_scene(450, 3.0, "dynamic").replace({"resolution.cell_order": True, "time.t_end": 8.0,
                                                         "output.every": 5, "output.checkpoint_every": 5})
     whole = solver.run(scene, progress=False)
-    rk4, calls = INTEGRATORS["rk4"], {"n": 0}
-
-    def stopping(rates, y, t, dt):
-        calls["n"] += 1
-        if calls["n"] == 28:
-            raise KeyboardInterrupt
-        return rk4(rates, y, t, dt)
-
-    monkeypatch.setitem(INTEGRATORS, "rk4", stopping)
-    with pytest.raises(KeyboardInterrupt):
-        solver.run(scene, out_dir=tmp_path, progress=False)
-    monkeypatch.setitem(INTEGRATORS, "rk4", rk4)
-    resumed = solver.run(scene, out_dir=tmp_path, progress=False, resume=True)
+    resumed = interrupted_and_resumed(scene, tmp_path, monkeypatch, at_call=28)
     assert resumed.provenance["resumed"]["step"] > 0
     assert np.array_equal(resumed.state, whole.state)
 

@@ -12,6 +12,7 @@ from comparisons.solvers import load_scene
 from spam import lattice_stability, md, solver
 from spam.core.paths import REFERENCE
 from spam.core.scene import SceneError
+from tests.conftest import interrupted_and_resumed
 
 BOOK = json.loads((REFERENCE / "book-6.json").read_text())
 TRIANGULAR = "book-6.11-lattice-triangular"
@@ -88,25 +89,12 @@ def test_a_resumed_run_continues_the_same_twin_bit_for_bit(tmp_path, monkeypatch
     """The twin's state, its growth so far and its neighbour table's last build are in the checkpoint: a run
     interrupted in the middle of the twin's step and resumed gives the exponent of the uninterrupted run to the
     last bit (without them the resumed run started a new twin from the reference and a new growth record)."""
-    from spam.integrators import INTEGRATORS
-
     changes = {"time.dt": 0.05, "time.t_end": 20.0,
                "diagnostics.lyapunov": {"separation": 1e-7, "transient": 2.0, "interval": 10, "seed": 3}}
     scene = load_scene(TRIANGULAR, changes)
     whole = solver.run(scene, progress=False).final["lyapunov"]
-    rk4, calls = INTEGRATORS[scene.time.integrator], {"n": 0}
-
-    def stopping(rates, y, t, dt):
-        calls["n"] += 1
-        if calls["n"] == 300:  # the reference and the twin step in turn: this is the twin's 150th step
-            raise KeyboardInterrupt
-        return rk4(rates, y, t, dt)
-
-    monkeypatch.setitem(INTEGRATORS, scene.time.integrator, stopping)
-    with pytest.raises(KeyboardInterrupt):
-        solver.run(scene, out_dir=tmp_path, progress=False)
-    monkeypatch.setitem(INTEGRATORS, scene.time.integrator, rk4)
-    resumed = solver.run(scene, out_dir=tmp_path, progress=False, resume=True)
+    # the reference and the twin step in turn: call 300 is the twin's 150th step
+    resumed = interrupted_and_resumed(scene, tmp_path, monkeypatch, at_call=300)
     assert resumed.provenance["resumed"]["step"] == 149
     assert resumed.final["lyapunov"] == whole
     assert np.isfinite(whole["exponent"]) and whole["exponent"] > 0.0

@@ -8,6 +8,7 @@ import pytest
 from comparisons.solvers import load_scene
 from spam import solver
 from spam.core.scene.schema import SceneError
+from tests.conftest import interrupted_and_resumed
 
 SCENE = "book-7.7-falling-water"
 #: a 6 x 6 block at unit density between walls at -+3 on the floor, g = 0.1, undamped, walls released at t = 10
@@ -74,23 +75,9 @@ def test_a_run_stopped_after_the_release_resumes_with_the_walls_account(tmp_path
     """The walls' running impulse and released energy are in the checkpoint: a run interrupted after the release
     and resumed keeps p(t) - p(0) = M g t + wall impulse to round-off and the released walls' energy, as the
     uninterrupted run has them (without them a resumed run restarted its account at zero)."""
-    from spam.integrators import INTEGRATORS
-
     scene = load_scene(SCENE, TINY)
     whole = solver.run(scene, progress=False)
-    rk4, calls = INTEGRATORS["rk4"], {"n": 0}
-
-    def stopping(rates, y, t, dt):
-        calls["n"] += 1
-        if calls["n"] == 200:  # t = 12.5, after the release at t = 10
-            raise KeyboardInterrupt
-        return rk4(rates, y, t, dt)
-
-    monkeypatch.setitem(INTEGRATORS, "rk4", stopping)
-    with pytest.raises(KeyboardInterrupt):
-        solver.run(scene, out_dir=tmp_path, progress=False)
-    monkeypatch.setitem(INTEGRATORS, "rk4", rk4)
-    resumed = solver.run(scene, out_dir=tmp_path, progress=False, resume=True)
+    resumed = interrupted_and_resumed(scene, tmp_path, monkeypatch, at_call=200)  # t = 12.5, after the release
     assert resumed.provenance["resumed"]["step"] == 199
     s = {k: np.asarray(v) for k, v in resumed.series.items()}
     M, g = s["mass"][0], scene.effects.gravity.g[1]
