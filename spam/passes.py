@@ -73,7 +73,7 @@ def gradients(fields, table, geometry, terms, grad_v, grad_T, rho_dot, v_average
 
 
 @numba.njit(cache=True, inline="always")
-def _concentration_weight(w, law):
+def clumping_factor(w, law):
     """The anti-clumping factor 1 + R (w / w(dp))^n of the shifting's concentration gradient, law = (R, n, w(dp))."""
     clump, power, w_dp = law
     return 1.0 + clump * weight_power(w / w_dp, power)
@@ -91,7 +91,7 @@ def _remedy_sums(i, v_dw, dx, r2, w, law, first, grad_C):
     if grad_C.size:
         c = v_dw
         if law[0] != 0.0:
-            c *= _concentration_weight(w, law)
+            c *= clumping_factor(w, law)
         for a in range(dim):
             grad_C[i, a] += c * dx[a]
 
@@ -108,7 +108,7 @@ def _remedy_sums_2d(sums, v_dw, d_x, d_y, r2, w, law, do_M, do_C):
     if do_C:
         c = v_dw
         if law[0] != 0.0:
-            c *= _concentration_weight(w, law)
+            c *= clumping_factor(w, law)
         c_x += c * d_x
         c_y += c * d_y
     return m_xx, m_xy, m_yx, m_yy, c_x, c_y

@@ -32,7 +32,7 @@ import numpy as np
 
 from spam.kernels import kernel
 from spam.neighbours import pair_vector, separation
-from spam.passes import CHUNK, _concentration_weight
+from spam.passes import CHUNK, clumping_factor
 from spam.core.scene.schema import Key, SceneError, non_negative, positive
 from spam.effects.base import Effect
 
@@ -76,7 +76,7 @@ def _pair_weight(i, j, mass, rho, field, law, w, dw_r):
     if squared:
         f = ((mass[i] / rho[i]) ** 2 + (mass[j] / rho[j]) ** 2) / mass[i] * dw_r
     if clump != 0.0:
-        f *= _concentration_weight(w, (clump, power, w_dp))
+        f *= clumping_factor(w, (clump, power, w_dp))
     return f
 
 
