@@ -47,6 +47,19 @@ def test_the_cell_order_gives_the_same_run_to_the_bit(walls, remedy):
         assert np.array_equal(np.asarray(f1[key]), np.asarray(f0[key])), key
 
 
+def test_a_solid_in_cell_order_gives_the_same_run_to_the_bit():
+    """The book 9.7 tension bar without its tensile failure: the stress, deviator and plastic strain, the core
+    potential's energies, the virial and the body-force windows' reference positions all follow the renumbering
+    (30 RK4 steps, every state entry and field identical)."""
+    scene = load_scene("book-9.7-spam-tension").replace({"effects.tensile_failure": False})
+    y0, f0, _ = _shuffled_run(scene, False, 30, 0.1)
+    y1, f1, rates = _shuffled_run(scene, True, 30, 0.1)
+    assert rates.order is not None and {"stress", "deviator", "plastic_strain", "virial", "core_energy"} <= f0.keys()
+    assert np.array_equal(y1, y0)
+    for key in f0:
+        assert np.array_equal(np.asarray(f1[key]), np.asarray(f0[key])), key
+
+
 def test_the_evaluation_runs_in_cell_order():
     """In a periodic box the renumbered particles lie cell after cell (the cells of the table's last build), and
     the renamed table lists for each particle the neighbours the caller's table lists, renamed."""
